@@ -1,0 +1,59 @@
+//! `sphale`: run and check SPH-ALE case files.
+
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// SPH-ALE solver for barotropic free-surface and two-phase flows.
+#[derive(Parser, Debug)]
+#[command(name = "sphale", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a case and write its HDF5 output (with an XDMF sidecar for ParaView).
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder (default: runs/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a case key, e.g. --set resolution.dx=0.005 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Worker threads (default: all cores). Results are bit-identical for a given count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a case without running it.
+    Check {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Override a case key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+    },
+}
+
+/// Exit codes: 0 success, 1 output failure, 2 bad input, 3 unstable run, 130 interrupted.
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            case,
+            out,
+            overrides,
+            threads,
+            quiet,
+        } => run::run(&case, out, &overrides, threads, quiet),
+        Command::Check { case, overrides } => run::check(&case, &overrides),
+    }
+}

@@ -1,0 +1,211 @@
+//! The `run` and `check` commands: progress, output cadence, interruption and the summary.
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use sphale_core::case::{AnySimulation, Case};
+use sphale_core::output::OutputFile;
+use sphale_core::simulation::Simulation;
+use sphale_core::with_simulation;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+const BAD_INPUT: u8 = 2;
+const OUTPUT_FAILED: u8 = 1;
+const UNSTABLE: u8 = 3;
+const INTERRUPTED: u8 = 130;
+
+/// `sphale check`: parse, validate and build the particles, report what would run.
+pub fn check(path: &Path, overrides: &[String]) -> ExitCode {
+    let case = match Case::from_file(path, overrides) {
+        Ok(c) => c,
+        Err(e) => return fail(BAD_INPUT, &e),
+    };
+    match case.build(Some(1)) {
+        Ok(sim) => {
+            let n = with_simulation!(&sim, s => s.particles.len());
+            println!(
+                "{}: ok — case `{}`, {}D, {n} particles, {} outputs to t = {}",
+                path.display(),
+                case.name,
+                case.spec.dimension,
+                case.output_times().len(),
+                case.spec.time.end
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(BAD_INPUT, &e),
+    }
+}
+
+fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+/// `sphale run`.
+pub fn run(
+    path: &Path,
+    out: Option<PathBuf>,
+    overrides: &[String],
+    threads: Option<usize>,
+    quiet: bool,
+) -> ExitCode {
+    if threads == Some(0) {
+        return fail(BAD_INPUT, &"--threads must be at least 1");
+    }
+    let case = match Case::from_file(path, overrides) {
+        Ok(c) => c,
+        Err(e) => return fail(BAD_INPUT, &e),
+    };
+    let mut sim = match case.build(threads) {
+        Ok(s) => s,
+        Err(e) => return fail(BAD_INPUT, &e),
+    };
+    // Only now, with a valid case, does anything get written.
+    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&case.name));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        return fail(
+            OUTPUT_FAILED,
+            &format!("{}: cannot create the output folder: {e}", dir.display()),
+        );
+    }
+    let h5 = dir.join(format!("{}.h5", case.name));
+    let mut file = match OutputFile::create(&h5, &case.text, &case.name, case.spec.dimension) {
+        Ok(f) => f,
+        Err(e) => return fail(OUTPUT_FAILED, &e),
+    };
+    let interrupted = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupted.clone();
+        // A second handler cannot be installed in the same process; that only matters in tests.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    }
+    let code = match &mut sim {
+        AnySimulation::D2(s) => drive(&case, s, &mut file, &interrupted, quiet),
+        AnySimulation::D3(s) => drive(&case, s, &mut file, &interrupted, quiet),
+    };
+    eprintln!(
+        "output: {} (ParaView: {})",
+        file.path().display(),
+        file.xdmf_path().display()
+    );
+    code
+}
+
+fn progress_bar(quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(1_000_000), ProgressDrawTarget::stderr());
+    if quiet {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30.cyan/blue} {percent:>3}% {msg} | ETA {eta}")
+            .expect("the template is valid")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+fn drive<const D: usize>(
+    case: &Case,
+    sim: &mut Simulation<D>,
+    file: &mut OutputFile,
+    interrupted: &AtomicBool,
+    quiet: bool,
+) -> ExitCode {
+    let n = sim.particles.len();
+    let end = case.spec.time.end;
+    eprintln!(
+        "sphale {}: case `{}` — {D}D, {n} particles, transport {}, {} threads, t_end = {end}",
+        sphale_core::VERSION,
+        case.name,
+        sim.transport_name(),
+        sim.threads(),
+    );
+    let start = sim.diagnostics();
+    if let Err(e) = file.write(sim, &start) {
+        return fail(OUTPUT_FAILED, &e);
+    }
+    let bar = progress_bar(quiet);
+    let clock = Instant::now();
+    let mut code = ExitCode::SUCCESS;
+    for &t_out in case.output_times().iter().skip(1) {
+        let result = sim.advance_to(t_out, |s, report| {
+            let elapsed = clock.elapsed().as_secs_f64().max(1e-9);
+            bar.set_position((s.time / end * 1e6) as u64);
+            bar.set_message(format!(
+                "t = {:.4e} | step {} | dt = {:.2e} | {:.3e} particle-steps/s",
+                s.time,
+                s.step,
+                report.dt,
+                s.step as f64 * n as f64 / elapsed
+            ));
+            !interrupted.load(Ordering::SeqCst)
+        });
+        match result {
+            Ok(reached) => {
+                let d = sim.diagnostics();
+                if let Err(e) = file.write(sim, &d) {
+                    bar.abandon();
+                    return fail(OUTPUT_FAILED, &e);
+                }
+                if !reached {
+                    bar.abandon();
+                    eprintln!(
+                        "interrupted at t = {:.6e} (step {}); the state there was written as the last output",
+                        sim.time, sim.step
+                    );
+                    code = ExitCode::from(INTERRUPTED);
+                    break;
+                }
+            }
+            Err(instability) => {
+                bar.abandon();
+                eprintln!("error: {instability}");
+                eprintln!(
+                    "the output file keeps every output up to t = {:.6e}",
+                    sim.time
+                );
+                code = ExitCode::from(UNSTABLE);
+                break;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    summary(sim, &start, clock.elapsed().as_secs_f64());
+    code
+}
+
+fn summary<const D: usize>(
+    sim: &Simulation<D>,
+    start: &sphale_core::diagnostics::Diagnostics<D>,
+    wall: f64,
+) {
+    let end = sim.diagnostics();
+    let n = sim.particles.len() as f64;
+    let mass_drift = (end.mass - start.mass) / start.mass;
+    // Momentum drift relative to the total mass times the largest speed seen, so that a
+    // run starting at rest still gets a meaningful ratio.
+    let speed = sim
+        .particles
+        .v
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    let momentum_drift = (end.momentum - start.momentum).norm() / (start.mass * speed);
+    eprintln!(
+        "done: t = {:.6e} in {} steps, wall {:.2} s, {:.3e} particle-steps/s\n      mass drift {:.2e} (relative), momentum drift {:.2e} (relative to M·|v|max), energy {:.6e} → {:.6e}, ρ ∈ [{:.6}, {:.6}]",
+        end.time,
+        end.step,
+        wall,
+        end.step as f64 * n / wall.max(1e-9),
+        mass_drift,
+        momentum_drift,
+        start.energy,
+        end.energy,
+        end.rho_min,
+        end.rho_max,
+    );
+}

@@ -1,0 +1,279 @@
+//! From a validated case to a running simulation: lattice filling, initial fields, and the
+//! one-time choice of the monomorphised scheme (dimension × EOS × kernel × flux × gradient).
+
+use super::profiles::{hydrostatic_density, rotating_patch_pressure};
+use super::spec::{
+    EosSpec, FluidSpec, IntegratorKind, KernelKind, LimiterKind, ProfileSpec, ReconstructionKind,
+    TransportKind,
+};
+use super::{Case, CaseError, locate};
+use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
+use crate::flux::{FirstOrder, HllcFlux, Minmod, NumericalFlux, VanLeer};
+use crate::integrate::Integrator;
+use crate::kernel::{CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4};
+use crate::particles::{ParticleKind, Particles};
+use crate::renormalisation::{Plain, Symmetric};
+use crate::scheme::{BodyForce, FluidScheme};
+use crate::simulation::{Engine, Simulation, TimeStepControl, engine};
+use crate::transport::{Eulerian, Lagrangian, TransportVelocity, Xsph};
+use crate::{Domain, Vector};
+use rayon::prelude::*;
+
+/// A simulation of either dimension.
+pub enum AnySimulation {
+    /// A 2D run.
+    D2(Simulation<2>),
+    /// A 3D run.
+    D3(Simulation<3>),
+}
+
+/// Calls `$body` with `$s` bound to the simulation of whichever dimension `$sim` holds.
+#[macro_export]
+macro_rules! with_simulation {
+    ($sim:expr, $s:ident => $body:expr) => {
+        match $sim {
+            $crate::case::AnySimulation::D2($s) => $body,
+            $crate::case::AnySimulation::D3($s) => $body,
+        }
+    };
+}
+
+pub(super) fn build(case: &Case, threads: Option<usize>) -> Result<AnySimulation, CaseError> {
+    match case.spec.dimension {
+        2 => Ok(AnySimulation::D2(with_dimension::<2>(case, threads)?)),
+        _ => Ok(AnySimulation::D3(with_dimension::<3>(case, threads)?)),
+    }
+}
+
+fn vector<const D: usize>(v: &[f64]) -> Vector<D> {
+    Vector::<D>::from_column_slice(v)
+}
+
+fn with_dimension<const D: usize>(
+    case: &Case,
+    threads: Option<usize>,
+) -> Result<Simulation<D>, CaseError> {
+    match case.spec.eos {
+        EosSpec::Tait {
+            rho0,
+            c0,
+            gamma,
+            background_pressure,
+        } => with_eos::<D, _>(
+            case,
+            Tait::new(rho0, c0, gamma, background_pressure),
+            threads,
+        ),
+        EosSpec::Linear { rho0, c0, p0 } => {
+            with_eos::<D, _>(case, Linear::new(rho0, c0, p0), threads)
+        }
+        EosSpec::IdealGas { rho0, p0, gamma } => {
+            with_eos::<D, _>(case, IdealGas::new(rho0, p0, gamma), threads)
+        }
+    }
+}
+
+fn with_eos<const D: usize, E: EquationOfState>(
+    case: &Case,
+    eos: E,
+    threads: Option<usize>,
+) -> Result<Simulation<D>, CaseError> {
+    let s = &case.spec;
+    let particles = fill::<D, E>(case, &eos)?;
+    let domain = Domain::<D> {
+        min: vector(&s.domain.min),
+        max: vector(&s.domain.max),
+        periodic: std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a])),
+    };
+    let engine = match s.kernel.kind {
+        KernelKind::WendlandC2 => with_kernel::<D, WendlandC2, E>(case, eos),
+        KernelKind::WendlandC4 => with_kernel::<D, WendlandC4, E>(case, eos),
+        KernelKind::CubicSpline => with_kernel::<D, CubicSpline, E>(case, eos),
+    };
+    let transport: Box<dyn TransportVelocity<D>> = match s.scheme.transport {
+        TransportKind::Lagrangian => Box::new(Lagrangian),
+        TransportKind::Eulerian => Box::new(Eulerian),
+        TransportKind::Xsph => Box::new(Xsph {
+            epsilon: s.scheme.xsph_epsilon,
+        }),
+    };
+    let integrator = match s.time.integrator {
+        IntegratorKind::Euler => Integrator::ForwardEuler,
+        IntegratorKind::SspRk2 => Integrator::SspRk2,
+        IntegratorKind::SspRk3 => Integrator::SspRk3,
+    };
+    let control = TimeStepControl {
+        cfl: s.time.cfl,
+        max_dt: s.time.max_dt,
+    };
+    Simulation::new(
+        particles, domain, engine, transport, integrator, control, threads,
+    )
+    .map_err(|e| CaseError {
+        file: case.source.clone(),
+        line: None,
+        key: None,
+        message: format!("cannot start {threads:?} threads: {e}"),
+    })
+}
+
+fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
+    case: &Case,
+    eos: E,
+) -> Box<dyn Engine<D>> {
+    let sc = &case.spec.scheme;
+    match (sc.reconstruction, sc.limiter) {
+        (ReconstructionKind::FirstOrder, _) => {
+            with_flux::<D, K, E, _>(case, eos, HllcFlux::<FirstOrder>::new(sc.surface_lambda))
+        }
+        (ReconstructionKind::Muscl, LimiterKind::Minmod) => {
+            with_flux::<D, K, E, _>(case, eos, HllcFlux::<Minmod>::new(sc.surface_lambda))
+        }
+        (ReconstructionKind::Muscl, LimiterKind::VanLeer) => {
+            with_flux::<D, K, E, _>(case, eos, HllcFlux::<VanLeer>::new(sc.surface_lambda))
+        }
+    }
+}
+
+fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>(
+    case: &Case,
+    eos: E,
+    flux: F,
+) -> Box<dyn Engine<D>> {
+    let s = &case.spec;
+    let kernel = SmoothingKernel::<K, D>::new(s.resolution.h_over_dx * s.resolution.dx);
+    let body = BodyForce {
+        gravity: s.gravity.as_ref().map(|g| vector(&g.g)),
+    };
+    let clamp = s.scheme.renormalisation_clamp;
+    if s.scheme.renormalisation {
+        engine(FluidScheme::<K, E, F, Symmetric<D>, D>::new(
+            kernel, eos, flux, clamp, body,
+        ))
+    } else {
+        engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
+            kernel, eos, flux, clamp, body,
+        ))
+    }
+}
+
+/// Initial state of one particle before the EOS closes it.
+struct Seed<const D: usize> {
+    density: Option<f64>,
+    pressure: Option<f64>,
+    velocity: Vector<D>,
+}
+
+/// Fills every `[[fluid]]` block on its lattice (cell-centred, spacing as close to Δx as the
+/// block allows) and sets the initial fields.
+fn fill<const D: usize, E: EquationOfState>(
+    case: &Case,
+    eos: &E,
+) -> Result<Particles<D>, CaseError> {
+    let s = &case.spec;
+    let mut particles = Particles::<D>::default();
+    for (b, block) in s.fluid.iter().enumerate() {
+        let lo = vector::<D>(&block.min);
+        let len = vector::<D>(&block.max) - lo;
+        let counts: [usize; D] =
+            std::array::from_fn(|a| (len[a] / s.resolution.dx).round() as usize);
+        let spacing = Vector::<D>::from_fn(|a, _| len[a] / counts[a] as f64);
+        let omega: f64 = spacing.iter().product();
+        let total: usize = counts.iter().product();
+        let positions: Vec<Vector<D>> = (0..total)
+            .into_par_iter()
+            .map(|flat| {
+                let mut k = flat;
+                Vector::<D>::from_fn(|a, _| {
+                    let i = k % counts[a];
+                    k /= counts[a];
+                    lo[a] + (i as f64 + 0.5) * spacing[a]
+                })
+            })
+            .collect();
+        let states: Vec<Result<(f64, Vector<D>), String>> = positions
+            .par_iter()
+            .map(|x| {
+                let seed = initial_fields(case, eos, block, x)?;
+                let rho = match (seed.density, seed.pressure) {
+                    (Some(r), _) => r,
+                    (None, Some(p)) => eos.density(p).ok_or_else(|| {
+                        format!("the initial pressure {p} at {:?} has no density under the EOS; raise the pressure or the EOS background", x.as_slice())
+                    })?,
+                    (None, None) => eos.reference_density(),
+                };
+                Ok((rho, seed.velocity))
+            })
+            .collect();
+        for (x, st) in positions.into_iter().zip(states) {
+            let (rho, v) = st.map_err(|message| CaseError {
+                file: case.source.clone(),
+                line: locate::line_of_key(&case.text, &format!("fluid.{b}")),
+                key: Some(format!("fluid.{b}")),
+                message,
+            })?;
+            particles.push(x, v, rho, omega, ParticleKind::Fluid);
+        }
+    }
+    Ok(particles)
+}
+
+fn initial_fields<const D: usize, E: EquationOfState>(
+    case: &Case,
+    eos: &E,
+    block: &FluidSpec,
+    x: &Vector<D>,
+) -> Result<Seed<D>, String> {
+    let mut seed = Seed {
+        density: block.density,
+        pressure: block.pressure,
+        velocity: block
+            .velocity
+            .as_deref()
+            .map(vector)
+            .unwrap_or_else(Vector::<D>::zeros),
+    };
+    match &block.profile {
+        Some(ProfileSpec::Hydrostatic { surface }) => {
+            let g = vector::<D>(&case.spec.gravity.as_ref().expect("validated").g);
+            let up = -g / g.norm();
+            let depth = (surface - x.dot(&up)).max(0.0);
+            seed.density = Some(hydrostatic_density(eos, g.norm(), depth).ok_or_else(|| {
+                format!("no density balances the hydrostatic pressure at depth {depth}")
+            })?);
+            seed.pressure = None;
+        }
+        Some(ProfileSpec::RotatingPatch {
+            omega,
+            side,
+            centre,
+        }) => {
+            let c = centre
+                .as_deref()
+                .map(vector::<D>)
+                .unwrap_or_else(Vector::<D>::zeros);
+            let r = x - c;
+            seed.velocity[0] = omega * r[1];
+            seed.velocity[1] = -omega * r[0];
+            seed.pressure = Some(
+                eos.pressure(eos.reference_density())
+                    + rotating_patch_pressure(r[0], r[1], *omega, *side, eos.reference_density()),
+            );
+            seed.density = None;
+        }
+        None => {}
+    }
+    for region in &block.region {
+        let inside = (0..D).all(|a| x[a] >= region.min[a] && x[a] < region.max[a]);
+        if inside {
+            if region.density.is_some() || region.pressure.is_some() {
+                seed.density = region.density;
+                seed.pressure = region.pressure;
+            }
+            if let Some(v) = &region.velocity {
+                seed.velocity = vector(v);
+            }
+        }
+    }
+    Ok(seed)
+}

@@ -1,0 +1,305 @@
+//! Case files: TOML parsed with serde (unknown keys rejected), command-line overrides
+//! (`--set key=value`), validation with errors that name the file, line, key and the fix,
+//! and the construction of a ready-to-run simulation.
+
+mod build;
+mod locate;
+pub mod profiles;
+pub mod spec;
+mod validate;
+
+pub use build::AnySimulation;
+pub use spec::CaseSpec;
+
+use std::fmt;
+use std::path::Path;
+
+/// A case that could not be read or is not valid.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct CaseError {
+    /// The file (or "<string>") the case came from.
+    pub file: String,
+    /// 1-based line of the offending entry, where known.
+    pub line: Option<usize>,
+    /// Dotted key of the offending entry, where known.
+    pub key: Option<String>,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(key) = &self.key {
+            write!(f, "key `{key}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+/// A parsed and validated case.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The typed content.
+    pub spec: CaseSpec,
+    /// Where it came from (for messages).
+    pub source: String,
+    /// The resolved TOML text (after overrides), stored in every output file.
+    pub text: String,
+    /// Case name: `name` from the file, else the file stem.
+    pub name: String,
+}
+
+impl Case {
+    /// Reads and validates a case file, applying `overrides` of the form `key=value`.
+    pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self, CaseError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+            file: source.clone(),
+            line: None,
+            key: None,
+            message: format!("cannot read the case file: {e}"),
+        })?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        Self::from_text(&text, &source, stem, overrides)
+    }
+
+    /// Parses and validates case text; `source` labels messages, `default_name` is used when
+    /// the text has no `name`.
+    pub fn from_text(
+        text: &str,
+        source: &str,
+        default_name: Option<String>,
+        overrides: &[String],
+    ) -> Result<Self, CaseError> {
+        let err = |line, key, message| CaseError {
+            file: source.to_string(),
+            line,
+            key,
+            message,
+        };
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| locate::line_of(text, s.start));
+            err(line, None, format!("invalid TOML: {}", e.message().trim()))
+        })?;
+        // Errors in the file itself come with the file's line numbers.
+        if let Err(e) = toml::from_str::<CaseSpec>(text) {
+            let line = e.span().map(|s| locate::line_of(text, s.start));
+            let key = line.and_then(|l| locate::key_at(text, l));
+            return Err(err(line, key, schema_message(e.message())));
+        }
+        let (spec, resolved) = if overrides.is_empty() {
+            (
+                toml::from_str::<CaseSpec>(text).expect("checked above"),
+                text.to_string(),
+            )
+        } else {
+            let mut table = table;
+            for o in overrides {
+                apply_override(&mut table, o).map_err(|m| err(None, None, m))?;
+            }
+            let resolved = toml::to_string(&table).map_err(|e| err(None, None, e.to_string()))?;
+            let spec = toml::from_str::<CaseSpec>(&resolved).map_err(|e| {
+                let key = e
+                    .span()
+                    .and_then(|s| locate::key_at(&resolved, locate::line_of(&resolved, s.start)));
+                err(
+                    None,
+                    key,
+                    format!(
+                        "after the overrides {overrides:?}: {}",
+                        schema_message(e.message())
+                    ),
+                )
+            })?;
+            (spec, resolved)
+        };
+        let name = spec
+            .name
+            .clone()
+            .or(default_name)
+            .unwrap_or_else(|| "case".to_string());
+        let case = Self {
+            spec,
+            source: source.to_string(),
+            text: resolved,
+            name,
+        };
+        validate::validate(&case, text, overrides)?;
+        Ok(case)
+    }
+
+    /// Builds the particles and the monomorphised scheme; `threads` = None uses all cores.
+    pub fn build(&self, threads: Option<usize>) -> Result<AnySimulation, CaseError> {
+        build::build(self, threads)
+    }
+
+    /// Output times: 0, every `output_interval`, and the end time.
+    pub fn output_times(&self) -> Vec<f64> {
+        let t = &self.spec.time;
+        let mut times = vec![0.0];
+        if let Some(dt) = t.output_interval {
+            let n = (t.end / dt - 1e-9).floor() as usize;
+            times.extend((1..=n).map(|k| k as f64 * dt));
+        }
+        if times
+            .last()
+            .is_none_or(|&l| (t.end - l).abs() > 1e-12 * t.end)
+        {
+            times.push(t.end);
+        }
+        times
+    }
+}
+
+fn schema_message(raw: &str) -> String {
+    let raw = raw.trim();
+    if raw.starts_with("unknown field") {
+        format!("{raw}; remove the key or fix its spelling")
+    } else if raw.starts_with("missing field") {
+        format!("{raw}; add it to the case file")
+    } else {
+        raw.to_string()
+    }
+}
+
+/// Sets `key=value` in the parsed table. Dotted keys walk tables; integer segments index
+/// arrays of tables (`fluid.0.density=1100`). The value is parsed as TOML, else taken as a
+/// string (`--set scheme.transport=eulerian`).
+fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
+    let (key, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| format!("override `{assignment}` is not of the form key=value"))?;
+    let (key, raw) = (key.trim(), raw.trim());
+    let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(format!(
+            "override `{assignment}`: `{key}` is not a dotted key"
+        ));
+    }
+    let mut root = toml::Value::Table(std::mem::take(table));
+    let result =
+        set_path(&mut root, &parts, 0, value).map_err(|m| format!("override `{assignment}`: {m}"));
+    if let toml::Value::Table(t) = root {
+        *table = t;
+    }
+    result
+}
+
+fn set_path(
+    node: &mut toml::Value,
+    parts: &[&str],
+    depth: usize,
+    value: toml::Value,
+) -> Result<(), String> {
+    let here = parts[..depth].join(".");
+    let head = parts[depth];
+    let last = depth + 1 == parts.len();
+    let child = match node {
+        toml::Value::Table(t) => {
+            if last {
+                t.insert(head.to_string(), value);
+                return Ok(());
+            }
+            t.entry(head.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        }
+        toml::Value::Array(items) => {
+            let index: usize = head
+                .parse()
+                .map_err(|_| format!("`{here}` is a list; index it, e.g. `{here}.0.…`"))?;
+            let len = items.len();
+            let item = items.get_mut(index).ok_or_else(|| {
+                format!("`{here}` has {len} entries, index {index} is out of range")
+            })?;
+            if last {
+                *item = value;
+                return Ok(());
+            }
+            item
+        }
+        _ => return Err(format!("`{here}` is a value, not a table")),
+    };
+    set_path(child, parts, depth + 1, value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+periodic = [true, true]
+[resolution]
+dx = 0.1
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 10.0
+[time]
+end = 0.1
+[[fluid]]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+"#;
+
+    fn parse(text: &str, overrides: &[&str]) -> Result<Case, CaseError> {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        Case::from_text(text, "test.toml", Some("t".into()), &o)
+    }
+
+    #[test]
+    fn overrides_reach_nested_and_indexed_keys() {
+        let c = parse(
+            MINIMAL,
+            &[
+                "resolution.dx=0.05",
+                "fluid.0.density=1010",
+                "scheme.transport=eulerian",
+            ],
+        )
+        .unwrap();
+        assert_eq!(c.spec.resolution.dx, 0.05);
+        assert_eq!(c.spec.fluid[0].density, Some(1010.0));
+        assert_eq!(c.spec.scheme.transport, spec::TransportKind::Eulerian);
+        assert!(c.text.contains("0.05"));
+    }
+
+    #[test]
+    fn unknown_key_names_line_and_key() {
+        let text = MINIMAL.replace("dx = 0.1", "dx = 0.1\nspacing = 2");
+        let e = parse(&text, &[]).unwrap_err();
+        assert_eq!(e.line, Some(9));
+        assert_eq!(e.key.as_deref(), Some("resolution.spacing"));
+        assert!(e.message.contains("unknown field `spacing`"), "{e}");
+    }
+
+    #[test]
+    fn bad_override_is_reported() {
+        let e = parse(MINIMAL, &["resolution.dxx=0.05"]).unwrap_err();
+        assert!(e.to_string().contains("dxx"), "{e}");
+        let e = parse(MINIMAL, &["fluid.3.density=1"]).unwrap_err();
+        assert!(e.message.contains("out of range"), "{e}");
+        let e = parse(MINIMAL, &["resolution"]).unwrap_err();
+        assert!(e.message.contains("key=value"), "{e}");
+    }
+
+    #[test]
+    fn output_times_include_start_and_end() {
+        let c = parse(MINIMAL, &["time.output_interval=0.03"]).unwrap();
+        let t = c.output_times();
+        assert_eq!(t.len(), 5);
+        assert!((t[3] - 0.09).abs() < 1e-15 && t[4] == 0.1);
+    }
+}

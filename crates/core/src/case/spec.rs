@@ -1,0 +1,310 @@
+//! The case-file schema: what a TOML case may contain (unknown keys are rejected).
+
+use serde::{Deserialize, Serialize};
+
+/// A whole case file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Case name (defaults to the file stem); names the output file.
+    pub name: Option<String>,
+    /// Free text.
+    pub description: Option<String>,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// The computational box.
+    pub domain: DomainSpec,
+    /// Particle spacing and smoothing length.
+    pub resolution: ResolutionSpec,
+    /// Smoothing kernel.
+    #[serde(default)]
+    pub kernel: KernelSpec,
+    /// Equation of state.
+    pub eos: EosSpec,
+    /// Numerical scheme.
+    #[serde(default)]
+    pub scheme: SchemeSpec,
+    /// End time, integrator, output cadence.
+    pub time: TimeSpec,
+    /// Gravity (absent: none).
+    pub gravity: Option<GravitySpec>,
+    /// Blocks of fluid particles.
+    #[serde(default)]
+    pub fluid: Vec<FluidSpec>,
+}
+
+/// `[domain]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner.
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+    /// Periodic axes (default: none).
+    pub periodic: Option<Vec<bool>>,
+}
+
+/// `[resolution]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolutionSpec {
+    /// Lattice spacing Δx.
+    pub dx: f64,
+    /// h/Δx (default 1.33; SCHEME §2.1 recommends 1.33–2).
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: f64,
+}
+
+fn default_h_over_dx() -> f64 {
+    1.33
+}
+
+/// `[kernel]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct KernelSpec {
+    /// Kernel shape.
+    #[serde(rename = "type", default)]
+    pub kind: KernelKind,
+}
+
+/// Kernel shapes.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelKind {
+    /// Wendland C2 (default).
+    #[default]
+    WendlandC2,
+    /// Wendland C4.
+    WendlandC4,
+    /// Cubic B-spline.
+    CubicSpline,
+}
+
+/// `[eos]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EosSpec {
+    /// Tait/Cole.
+    Tait {
+        /// Reference density ρ0.
+        rho0: f64,
+        /// Sound speed at ρ0.
+        c0: f64,
+        /// Exponent (default 7).
+        #[serde(default = "default_tait_gamma")]
+        gamma: f64,
+        /// Background pressure (default 0: free surfaces need 0).
+        #[serde(default)]
+        background_pressure: f64,
+    },
+    /// Linear (stiffened).
+    Linear {
+        /// Reference density ρ0.
+        rho0: f64,
+        /// Sound speed.
+        c0: f64,
+        /// Pressure at ρ0 (default 0).
+        #[serde(default)]
+        p0: f64,
+    },
+    /// Isentropic ideal gas.
+    IdealGas {
+        /// Reference density.
+        rho0: f64,
+        /// Pressure at ρ0.
+        p0: f64,
+        /// Heat-capacity ratio (default 1.4).
+        #[serde(default = "default_gas_gamma")]
+        gamma: f64,
+    },
+}
+
+fn default_tait_gamma() -> f64 {
+    7.0
+}
+fn default_gas_gamma() -> f64 {
+    1.4
+}
+
+/// `[scheme]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SchemeSpec {
+    /// Numerical flux.
+    pub flux: FluxKind,
+    /// Reconstruction of the Riemann states.
+    pub reconstruction: ReconstructionKind,
+    /// MUSCL slope limiter.
+    pub limiter: LimiterKind,
+    /// Use A_ij = ½(B_i + B_j)∇W_ij (true) or ∇W_ij.
+    pub renormalisation: bool,
+    /// λ_min below which B_i = I (SCHEME §12 F8).
+    pub renormalisation_clamp: f64,
+    /// λ_min below which MUSCL falls back to first order (SCHEME §11.11).
+    pub surface_lambda: f64,
+    /// Transport velocity.
+    pub transport: TransportKind,
+    /// XSPH ε.
+    pub xsph_epsilon: f64,
+}
+
+impl Default for SchemeSpec {
+    fn default() -> Self {
+        Self {
+            flux: FluxKind::Hllc,
+            reconstruction: ReconstructionKind::Muscl,
+            limiter: LimiterKind::VanLeer,
+            renormalisation: true,
+            renormalisation_clamp: 0.4,
+            surface_lambda: 0.75,
+            transport: TransportKind::Lagrangian,
+            xsph_epsilon: 0.5,
+        }
+    }
+}
+
+/// Numerical fluxes.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FluxKind {
+    /// MUSCL-HLLC Riemann flux (SCHEME §3).
+    Hllc,
+}
+
+/// Reconstructions.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ReconstructionKind {
+    /// Piecewise constant.
+    FirstOrder,
+    /// Limited linear (SCHEME §3.2).
+    Muscl,
+}
+
+/// Slope limiters.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum LimiterKind {
+    /// minmod.
+    Minmod,
+    /// van Leer.
+    VanLeer,
+}
+
+/// Transport velocities.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TransportKind {
+    /// v0 = v.
+    Lagrangian,
+    /// v0 = 0.
+    Eulerian,
+    /// XSPH.
+    Xsph,
+}
+
+/// `[time]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// End time.
+    pub end: f64,
+    /// Time between outputs (default: only the start and the end).
+    pub output_interval: Option<f64>,
+    /// Integrator (default SSP-RK2).
+    #[serde(default = "default_integrator")]
+    pub integrator: IntegratorKind,
+    /// Courant number relative to h (default 0.2).
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Optional cap on Δt.
+    pub max_dt: Option<f64>,
+}
+
+fn default_integrator() -> IntegratorKind {
+    IntegratorKind::SspRk2
+}
+fn default_cfl() -> f64 {
+    0.2
+}
+
+/// Integrators.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Forward Euler.
+    Euler,
+    /// SSP-RK2.
+    SspRk2,
+    /// SSP-RK3.
+    SspRk3,
+}
+
+/// `[gravity]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GravitySpec {
+    /// Acceleration vector.
+    pub g: Vec<f64>,
+}
+
+/// One `[[fluid]]` block: a box filled on a lattice at spacing Δx.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Lower corner.
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+    /// Uniform density (default ρ0 unless `pressure` is given).
+    pub density: Option<f64>,
+    /// Uniform pressure (alternative to `density`).
+    pub pressure: Option<f64>,
+    /// Uniform velocity (default 0).
+    pub velocity: Option<Vec<f64>>,
+    /// A named analytic profile that sets pressure and/or velocity.
+    pub profile: Option<ProfileSpec>,
+    /// Piecewise overrides: later regions win inside their box.
+    #[serde(default)]
+    pub region: Vec<RegionSpec>,
+}
+
+/// A `[[fluid.region]]` override.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// Lower corner (inclusive).
+    pub min: Vec<f64>,
+    /// Upper corner (exclusive).
+    pub max: Vec<f64>,
+    /// Density inside.
+    pub density: Option<f64>,
+    /// Pressure inside.
+    pub pressure: Option<f64>,
+    /// Velocity inside.
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// Named analytic initial profiles.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ProfileSpec {
+    /// Hydrostatic pressure p = p_b + ρ0 |g| (surface − z) below a free surface at height
+    /// `surface` along −g (needs `[gravity]`).
+    Hydrostatic {
+        /// Free-surface height (coordinate along −g).
+        surface: f64,
+    },
+    /// Colagrossi's rotating square patch (SCHEME §9.1): v = ω(y, −x) about `centre`, pressure
+    /// from the double Fourier series with p = 0 on the square's sides.
+    RotatingPatch {
+        /// Angular velocity ω.
+        omega: f64,
+        /// Side L.
+        side: f64,
+        /// Centre (default: origin).
+        centre: Option<Vec<f64>>,
+    },
+}

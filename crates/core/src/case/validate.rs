@@ -1,0 +1,328 @@
+//! Semantic checks of a parsed case: every error names the key, the line and the fix.
+
+use super::spec::{EosSpec, FluidSpec, ProfileSpec};
+use super::{Case, CaseError, locate};
+use crate::neighbors::MIN_PERIODIC_CELLS;
+
+/// Most particles a case may create (indices are 32-bit).
+pub const MAX_PARTICLES: usize = u32::MAX as usize / 2;
+
+struct Checker<'a> {
+    case: &'a Case,
+    original: &'a str,
+    overrides: &'a [String],
+}
+
+impl Checker<'_> {
+    fn fail(&self, key: &str, message: String) -> CaseError {
+        let overridden = self
+            .overrides
+            .iter()
+            .any(|o| o.split('=').next().is_some_and(|k| k.trim() == key));
+        let (line, message) = if overridden {
+            (None, format!("{message} (value set by --set)"))
+        } else {
+            (locate::line_of_key(self.original, key), message)
+        };
+        CaseError {
+            file: self.case.source.clone(),
+            line,
+            key: Some(key.to_string()),
+            message,
+        }
+    }
+
+    fn vector(&self, key: &str, v: &[f64]) -> Result<(), CaseError> {
+        let d = self.case.spec.dimension;
+        if v.len() != d {
+            return Err(self.fail(
+                key,
+                format!(
+                    "has {} components but the case is {d}-dimensional; give {d}",
+                    v.len()
+                ),
+            ));
+        }
+        if let Some(bad) = v.iter().find(|c| !c.is_finite()) {
+            return Err(self.fail(key, format!("component {bad} is not a finite number")));
+        }
+        Ok(())
+    }
+
+    fn positive(&self, key: &str, value: f64, what: &str) -> Result<(), CaseError> {
+        if value > 0.0 && value.is_finite() {
+            Ok(())
+        } else {
+            Err(self.fail(key, format!("= {value}: {what} must be a positive number")))
+        }
+    }
+
+    fn within(&self, key: &str, value: f64, lo: f64, hi: f64, what: &str) -> Result<(), CaseError> {
+        if value >= lo && value <= hi {
+            Ok(())
+        } else {
+            Err(self.fail(key, format!("= {value}: {what} must lie in [{lo}, {hi}]")))
+        }
+    }
+}
+
+/// Checks `case`; `original` is the file text (for line numbers), `overrides` the --set list.
+pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(), CaseError> {
+    let c = Checker {
+        case,
+        original,
+        overrides,
+    };
+    let s = &case.spec;
+    if s.dimension != 2 && s.dimension != 3 {
+        return Err(c.fail(
+            "dimension",
+            format!("= {}: sphale runs 2D and 3D cases; set 2 or 3", s.dimension),
+        ));
+    }
+    let d = s.dimension;
+    c.vector("domain.min", &s.domain.min)?;
+    c.vector("domain.max", &s.domain.max)?;
+    if let Some(p) = &s.domain.periodic
+        && p.len() != d
+    {
+        return Err(c.fail(
+            "domain.periodic",
+            format!(
+                "has {} entries; give one true/false per axis ({d})",
+                p.len()
+            ),
+        ));
+    }
+    for a in 0..d {
+        if s.domain.max[a] <= s.domain.min[a] {
+            return Err(c.fail(
+                "domain.max",
+                format!(
+                    "the domain is empty along axis {a} (max {} ≤ min {}); make domain.max larger than domain.min",
+                    s.domain.max[a], s.domain.min[a]
+                ),
+            ));
+        }
+    }
+    c.positive("resolution.dx", s.resolution.dx, "the particle spacing")?;
+    c.within(
+        "resolution.h_over_dx",
+        s.resolution.h_over_dx,
+        0.8,
+        4.0,
+        "h/Δx",
+    )?;
+    let support = 2.0 * s.resolution.h_over_dx * s.resolution.dx;
+    if let Some(p) = &s.domain.periodic {
+        for a in (0..d).filter(|&a| p[a]) {
+            let l = s.domain.max[a] - s.domain.min[a];
+            if l < MIN_PERIODIC_CELLS as f64 * support {
+                return Err(c.fail(
+                    "domain.max",
+                    format!(
+                        "periodic axis {a} is {l} long, shorter than {MIN_PERIODIC_CELLS} kernel supports ({}); widen it or refine resolution.dx",
+                        MIN_PERIODIC_CELLS as f64 * support
+                    ),
+                ));
+            }
+        }
+    }
+    match s.eos {
+        EosSpec::Tait {
+            rho0, c0, gamma, ..
+        } => {
+            c.positive("eos.rho0", rho0, "the reference density")?;
+            c.positive("eos.c0", c0, "the sound speed")?;
+            if gamma <= 1.0 || !gamma.is_finite() {
+                return Err(c.fail(
+                    "eos.gamma",
+                    format!("= {gamma}: the Tait exponent must exceed 1 (7 for water)"),
+                ));
+            }
+        }
+        EosSpec::Linear { rho0, c0, .. } => {
+            c.positive("eos.rho0", rho0, "the reference density")?;
+            c.positive("eos.c0", c0, "the sound speed")?;
+        }
+        EosSpec::IdealGas { rho0, p0, gamma } => {
+            c.positive("eos.rho0", rho0, "the reference density")?;
+            c.positive("eos.p0", p0, "the reference pressure")?;
+            if gamma <= 1.0 || !gamma.is_finite() {
+                return Err(c.fail(
+                    "eos.gamma",
+                    format!("= {gamma}: the heat-capacity ratio must exceed 1 (1.4 for air)"),
+                ));
+            }
+        }
+    }
+    let sc = &s.scheme;
+    c.within(
+        "scheme.renormalisation_clamp",
+        sc.renormalisation_clamp,
+        0.0,
+        1.0,
+        "the clamp λ_c",
+    )?;
+    c.within(
+        "scheme.surface_lambda",
+        sc.surface_lambda,
+        0.0,
+        1.0,
+        "the free-surface threshold",
+    )?;
+    c.within("scheme.xsph_epsilon", sc.xsph_epsilon, 0.0, 1.0, "XSPH ε")?;
+    c.positive("time.end", s.time.end, "the end time")?;
+    if let Some(dt) = s.time.output_interval {
+        c.positive("time.output_interval", dt, "the output interval")?;
+    }
+    if let Some(dt) = s.time.max_dt {
+        c.positive("time.max_dt", dt, "the time-step cap")?;
+    }
+    if !(s.time.cfl > 0.0 && s.time.cfl <= 1.0) {
+        return Err(c.fail(
+            "time.cfl",
+            format!("= {}: the Courant number must lie in (0, 1]", s.time.cfl),
+        ));
+    }
+    if let Some(g) = &s.gravity {
+        c.vector("gravity.g", &g.g)?;
+    }
+    if s.fluid.is_empty() {
+        return Err(c.fail(
+            "fluid",
+            "the case has no [[fluid]] block, so no particles; add one".to_string(),
+        ));
+    }
+    let mut total = 0usize;
+    for (b, f) in s.fluid.iter().enumerate() {
+        total = total.saturating_add(check_block(&c, b, f)?);
+    }
+    if total > MAX_PARTICLES {
+        return Err(c.fail("resolution.dx", format!("the case would create {total} particles, more than {MAX_PARTICLES}; coarsen resolution.dx")));
+    }
+    Ok(())
+}
+
+/// Checks one `[[fluid]]` block and returns how many particles it creates.
+fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseError> {
+    let s = &c.case.spec;
+    let d = s.dimension;
+    let key = |k: &str| format!("fluid.{b}.{k}");
+    c.vector(&key("min"), &f.min)?;
+    c.vector(&key("max"), &f.max)?;
+    let mut count = 1usize;
+    for a in 0..d {
+        let l = f.max[a] - f.min[a];
+        if l <= 0.0 {
+            return Err(c.fail(
+                &key("max"),
+                format!(
+                    "the block is empty along axis {a} (max {} ≤ min {}); make max larger than min",
+                    f.max[a], f.min[a]
+                ),
+            ));
+        }
+        let n = (l / s.resolution.dx).round() as usize;
+        if n == 0 {
+            return Err(c.fail(&key("max"), format!("the block is {l} wide along axis {a}, less than one spacing resolution.dx = {}; widen it or refine dx", s.resolution.dx)));
+        }
+        count = count.saturating_mul(n);
+        let slack = 1e-9 * (s.domain.max[a] - s.domain.min[a]);
+        if f.min[a] < s.domain.min[a] - slack || f.max[a] > s.domain.max[a] + slack {
+            return Err(c.fail(
+                &key("max"),
+                format!(
+                    "the block [{}, {}] along axis {a} puts particles outside the domain [{}, {}]; shrink the block or enlarge [domain]",
+                    f.min[a], f.max[a], s.domain.min[a], s.domain.max[a]
+                ),
+            ));
+        }
+    }
+    check_fields(c, &key(""), f.density, f.pressure, f.velocity.as_deref())?;
+    for (r, region) in f.region.iter().enumerate() {
+        let rk = format!("fluid.{b}.region.{r}.");
+        c.vector(&format!("{rk}min"), &region.min)?;
+        c.vector(&format!("{rk}max"), &region.max)?;
+        check_fields(
+            c,
+            &rk,
+            region.density,
+            region.pressure,
+            region.velocity.as_deref(),
+        )?;
+    }
+    match &f.profile {
+        Some(ProfileSpec::Hydrostatic { surface }) => {
+            if s.gravity
+                .as_ref()
+                .is_none_or(|g| g.g.iter().all(|&x| x == 0.0))
+            {
+                return Err(c.fail(
+                    &key("profile"),
+                    "the hydrostatic profile needs gravity; add [gravity] g = [...]".to_string(),
+                ));
+            }
+            if !surface.is_finite() {
+                return Err(c.fail(
+                    &key("profile.surface"),
+                    "must be a finite height".to_string(),
+                ));
+            }
+        }
+        Some(ProfileSpec::RotatingPatch {
+            omega,
+            side,
+            centre,
+        }) => {
+            if d != 2 {
+                return Err(c.fail(
+                    &key("profile"),
+                    "the rotating patch is a 2D case; set dimension = 2".to_string(),
+                ));
+            }
+            c.positive(&key("profile.side"), *side, "the patch side")?;
+            if !omega.is_finite() {
+                return Err(c.fail(
+                    &key("profile.omega"),
+                    "must be a finite angular velocity".to_string(),
+                ));
+            }
+            if let Some(centre) = centre {
+                c.vector(&key("profile.centre"), centre)?;
+            }
+        }
+        None => {}
+    }
+    Ok(count)
+}
+
+fn check_fields(
+    c: &Checker<'_>,
+    prefix: &str,
+    density: Option<f64>,
+    pressure: Option<f64>,
+    velocity: Option<&[f64]>,
+) -> Result<(), CaseError> {
+    if density.is_some() && pressure.is_some() {
+        return Err(c.fail(
+            &format!("{prefix}pressure"),
+            "give either density or pressure, not both".to_string(),
+        ));
+    }
+    if let Some(rho) = density {
+        c.positive(&format!("{prefix}density"), rho, "the density")?;
+    }
+    if let Some(p) = pressure
+        && !p.is_finite()
+    {
+        return Err(c.fail(
+            &format!("{prefix}pressure"),
+            format!("= {p}: must be a finite number"),
+        ));
+    }
+    if let Some(v) = velocity {
+        c.vector(&format!("{prefix}velocity"), v)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,61 @@
+//! The computational box and its periodic axes.
+
+use crate::Vector;
+
+/// An axis-aligned box; along periodic axes positions wrap and distances use the minimum image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain<const D: usize> {
+    /// Lower corner.
+    pub min: Vector<D>,
+    /// Upper corner.
+    pub max: Vector<D>,
+    /// Which axes are periodic.
+    pub periodic: [bool; D],
+}
+
+impl<const D: usize> Domain<D> {
+    /// Edge lengths.
+    pub fn length(&self) -> Vector<D> {
+        self.max - self.min
+    }
+
+    /// Whether any axis is periodic.
+    pub fn any_periodic(&self) -> bool {
+        self.periodic.iter().any(|&p| p)
+    }
+
+    /// Minimum-image form of a separation vector `d = x_i − x_j`.
+    #[inline]
+    pub fn minimum_image(&self, mut d: Vector<D>) -> Vector<D> {
+        for a in 0..D {
+            if self.periodic[a] {
+                let l = self.max[a] - self.min[a];
+                d[a] -= l * (d[a] / l).round();
+            }
+        }
+        d
+    }
+
+    /// Brings a position back into [min, max) along periodic axes.
+    #[inline]
+    pub fn wrap(&self, mut x: Vector<D>) -> Vector<D> {
+        for a in 0..D {
+            if self.periodic[a] {
+                let l = self.max[a] - self.min[a];
+                let mut s = x[a] - self.min[a];
+                s -= l * (s / l).floor();
+                // `floor` can leave s == l after rounding; keep the half-open interval.
+                if s >= l {
+                    s -= l;
+                }
+                x[a] = self.min[a] + s;
+            }
+        }
+        x
+    }
+
+    /// Whether `x` lies in the closed box.
+    pub fn contains(&self, x: &Vector<D>) -> bool {
+        (0..D).all(|a| x[a] >= self.min[a] && x[a] <= self.max[a])
+    }
+}

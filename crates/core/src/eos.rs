@@ -1,0 +1,248 @@
+//! Barotropic equations of state p(ρ) (SCHEME §6).
+
+/// A barotropic equation of state with everything the schemes and diagnostics need.
+pub trait EquationOfState: Copy + Send + Sync + 'static {
+    /// Pressure p(ρ).
+    fn pressure(&self, rho: f64) -> f64;
+    /// Sound speed c(ρ) = sqrt(p'(ρ)).
+    fn sound_speed(&self, rho: f64) -> f64;
+    /// Pressure and sound speed together (cheaper than two calls for power laws).
+    fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
+        (self.pressure(rho), self.sound_speed(rho))
+    }
+    /// Inverse ρ(p); `None` where no positive density gives `p`.
+    fn density(&self, p: f64) -> Option<f64>;
+    /// Barotropic enthalpy Φ(ρ) = ∫_{ρ0}^{ρ} c²(s)/s ds, so that ∇Φ = ∇p/ρ.
+    fn enthalpy(&self, rho: f64) -> f64;
+    /// Specific potential energy e(ρ) = ∫_{ρ0}^{ρ} p(s)/s² ds (energy diagnostics, §10.6).
+    fn energy(&self, rho: f64) -> f64;
+    /// Reference density ρ0 (used for lattice set-up and diagnostics scales).
+    fn reference_density(&self) -> f64;
+}
+
+/// Integer exponents are common (Tait γ = 7) and `powi` is several times cheaper than `powf`.
+#[derive(Clone, Copy, Debug)]
+struct Exponent {
+    value: f64,
+    integer: Option<i32>,
+}
+
+impl Exponent {
+    fn new(value: f64) -> Self {
+        let integer = (value.fract() == 0.0 && value.abs() < 64.0).then_some(value as i32);
+        Self { value, integer }
+    }
+    #[inline]
+    fn pow(&self, x: f64) -> f64 {
+        match self.integer {
+            Some(n) => x.powi(n),
+            None => x.powf(self.value),
+        }
+    }
+}
+
+/// Tait / Cole: p = B[(ρ/ρ0)^γ − 1] + p_b, B = ρ0 c0²/γ.
+#[derive(Clone, Copy, Debug)]
+pub struct Tait {
+    rho0: f64,
+    c0: f64,
+    gamma: Exponent,
+    background: f64,
+    b: f64,
+}
+
+impl Tait {
+    /// Tait law with reference density `rho0`, sound speed `c0` at ρ0, exponent `gamma` and
+    /// background pressure `background` (0 for free surfaces, SCHEME §7.4).
+    pub fn new(rho0: f64, c0: f64, gamma: f64, background: f64) -> Self {
+        Self {
+            rho0,
+            c0,
+            gamma: Exponent::new(gamma),
+            background,
+            b: rho0 * c0 * c0 / gamma,
+        }
+    }
+}
+
+impl EquationOfState for Tait {
+    #[inline]
+    fn pressure(&self, rho: f64) -> f64 {
+        self.b * (self.gamma.pow(rho / self.rho0) - 1.0) + self.background
+    }
+    #[inline]
+    fn sound_speed(&self, rho: f64) -> f64 {
+        self.pressure_and_sound_speed(rho).1
+    }
+    #[inline]
+    fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
+        // c² = γ B (ρ/ρ0)^γ / ρ reuses the power already needed for p.
+        let s = self.gamma.pow(rho / self.rho0);
+        let p = self.b * (s - 1.0) + self.background;
+        (p, (self.gamma.value * self.b * s / rho).sqrt())
+    }
+    fn density(&self, p: f64) -> Option<f64> {
+        let base = 1.0 + (p - self.background) / self.b;
+        (base > 0.0).then(|| self.rho0 * base.powf(1.0 / self.gamma.value))
+    }
+    fn enthalpy(&self, rho: f64) -> f64 {
+        let g = self.gamma.value;
+        self.c0 * self.c0 / (g - 1.0) * ((rho / self.rho0).powf(g - 1.0) - 1.0)
+    }
+    fn energy(&self, rho: f64) -> f64 {
+        let g = self.gamma.value;
+        self.b * ((rho / self.rho0).powf(g - 1.0) - 1.0) / ((g - 1.0) * self.rho0)
+            + (self.background - self.b) * (1.0 / self.rho0 - 1.0 / rho)
+    }
+    fn reference_density(&self) -> f64 {
+        self.rho0
+    }
+}
+
+/// Linear (stiffened) law: p = p0 + c0² (ρ − ρ0).
+#[derive(Clone, Copy, Debug)]
+pub struct Linear {
+    rho0: f64,
+    c0: f64,
+    p0: f64,
+}
+
+impl Linear {
+    /// Linear law with sound speed `c0` and pressure `p0` at `rho0`.
+    pub fn new(rho0: f64, c0: f64, p0: f64) -> Self {
+        Self { rho0, c0, p0 }
+    }
+}
+
+impl EquationOfState for Linear {
+    #[inline]
+    fn pressure(&self, rho: f64) -> f64 {
+        self.p0 + self.c0 * self.c0 * (rho - self.rho0)
+    }
+    #[inline]
+    fn sound_speed(&self, _rho: f64) -> f64 {
+        self.c0
+    }
+    fn density(&self, p: f64) -> Option<f64> {
+        let rho = self.rho0 + (p - self.p0) / (self.c0 * self.c0);
+        (rho > 0.0).then_some(rho)
+    }
+    fn enthalpy(&self, rho: f64) -> f64 {
+        self.c0 * self.c0 * (rho / self.rho0).ln()
+    }
+    fn energy(&self, rho: f64) -> f64 {
+        let c2 = self.c0 * self.c0;
+        (self.p0 - c2 * self.rho0) * (1.0 / self.rho0 - 1.0 / rho) + c2 * (rho / self.rho0).ln()
+    }
+    fn reference_density(&self) -> f64 {
+        self.rho0
+    }
+}
+
+/// Isentropic ideal gas: p = K ρ^γ with K = p_ref / ρ_ref^γ.
+#[derive(Clone, Copy, Debug)]
+pub struct IdealGas {
+    k: f64,
+    gamma: Exponent,
+    rho0: f64,
+}
+
+impl IdealGas {
+    /// Isentropic gas through (`rho0`, `p0`) with heat-capacity ratio `gamma`.
+    pub fn new(rho0: f64, p0: f64, gamma: f64) -> Self {
+        Self {
+            k: p0 / rho0.powf(gamma),
+            gamma: Exponent::new(gamma),
+            rho0,
+        }
+    }
+}
+
+impl EquationOfState for IdealGas {
+    #[inline]
+    fn pressure(&self, rho: f64) -> f64 {
+        self.k * self.gamma.pow(rho)
+    }
+    #[inline]
+    fn sound_speed(&self, rho: f64) -> f64 {
+        self.pressure_and_sound_speed(rho).1
+    }
+    #[inline]
+    fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
+        let p = self.pressure(rho);
+        (p, (self.gamma.value * p / rho).sqrt())
+    }
+    fn density(&self, p: f64) -> Option<f64> {
+        (p > 0.0).then(|| (p / self.k).powf(1.0 / self.gamma.value))
+    }
+    fn enthalpy(&self, rho: f64) -> f64 {
+        let g = self.gamma.value;
+        g * self.k / (g - 1.0) * (rho.powf(g - 1.0) - self.rho0.powf(g - 1.0))
+    }
+    fn energy(&self, rho: f64) -> f64 {
+        let g = self.gamma.value;
+        self.k * (rho.powf(g - 1.0) - self.rho0.powf(g - 1.0)) / (g - 1.0)
+    }
+    fn reference_density(&self) -> f64 {
+        self.rho0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Checks p → ρ → p, c² = dp/dρ, dΦ/dρ = c²/ρ and de/dρ = p/ρ² at `rho`.
+    fn check_consistency<E: EquationOfState>(eos: &E, rho: f64) {
+        let p = eos.pressure(rho);
+        let back = eos.density(p).expect("inverse exists");
+        assert!(
+            (back - rho).abs() <= 1e-10 * rho,
+            "ρ {rho} → p {p} → ρ {back}"
+        );
+        let e = 1e-6 * rho;
+        let dp = (eos.pressure(rho + e) - eos.pressure(rho - e)) / (2.0 * e);
+        let c = eos.sound_speed(rho);
+        assert!(
+            (dp - c * c).abs() <= 1e-6 * c * c,
+            "c² {} vs dp/dρ {dp}",
+            c * c
+        );
+        let (p2, c2) = eos.pressure_and_sound_speed(rho);
+        assert!((p2 - p).abs() <= 1e-12 * p.abs().max(1.0) && (c2 - c).abs() <= 1e-12 * c);
+        let dphi = (eos.enthalpy(rho + e) - eos.enthalpy(rho - e)) / (2.0 * e);
+        assert!((dphi - c * c / rho).abs() <= 1e-6 * c * c / rho);
+        let de = (eos.energy(rho + e) - eos.energy(rho - e)) / (2.0 * e);
+        let scale = (p.abs() + c * c * rho * 1e-3) / (rho * rho);
+        assert!(
+            (de - p / (rho * rho)).abs() <= 1e-5 * scale,
+            "de/dρ {de} vs {}",
+            p / (rho * rho)
+        );
+        let rho0 = eos.reference_density();
+        assert!(eos.enthalpy(rho0).abs() < 1e-9 * c * c);
+        assert!(eos.energy(rho0).abs() < 1e-9 * c * c);
+    }
+
+    proptest! {
+        #[test]
+        fn tait_round_trips(rho in 800.0f64..1300.0, gamma in prop::sample::select(vec![7.0, 7.15, 1.0 + 1e-3 + 3.0]), pb in 0.0f64..1e5) {
+            check_consistency(&Tait::new(1000.0, 30.0, gamma, pb), rho);
+        }
+        #[test]
+        fn linear_round_trips(rho in 500.0f64..1500.0, p0 in -1e4f64..1e4) {
+            check_consistency(&Linear::new(1000.0, 20.0, p0), rho);
+        }
+        #[test]
+        fn ideal_gas_round_trips(rho in 0.2f64..5.0, gamma in 1.1f64..1.67) {
+            check_consistency(&IdealGas::new(1.2, 1e5, gamma), rho);
+        }
+    }
+
+    #[test]
+    fn tait_inverse_rejects_impossible_pressure() {
+        let eos = Tait::new(1000.0, 10.0, 7.0, 0.0);
+        assert!(eos.density(-1e9).is_none());
+    }
+}

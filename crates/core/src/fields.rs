@@ -1,0 +1,52 @@
+//! Per-particle fields derived from the state at each stage, shared by the flux, transport
+//! and diagnostics passes.
+
+use crate::{Matrix, Vector};
+
+/// Derived fields of every particle at the current stage.
+#[derive(Clone, Debug, Default)]
+pub struct Fields<const D: usize> {
+    /// Density ρ = (ωρ)/ω.
+    pub rho: Vec<f64>,
+    /// Velocity v = (ωρv)/(ωρ).
+    pub v: Vec<Vector<D>>,
+    /// Transport velocity v0.
+    pub v0: Vec<Vector<D>>,
+    /// Pressure p(ρ).
+    pub p: Vec<f64>,
+    /// Sound speed c(ρ).
+    pub c: Vec<f64>,
+    /// λ_min(sym E_i): ≈ 1 in the bulk, small at free surfaces.
+    pub lambda: Vec<f64>,
+    /// Renormalisation matrix B_i (identity when renormalisation is off or clamped).
+    pub b: Vec<Matrix<D>>,
+    /// Renormalised density gradient (MUSCL only).
+    pub grad_rho: Vec<Vector<D>>,
+    /// Renormalised velocity gradient, `grad_v[i][(a, b)]` = ∂v_a/∂x_b (MUSCL only).
+    pub grad_v: Vec<Matrix<D>>,
+}
+
+impl<const D: usize> Fields<D> {
+    /// Resizes every array to `n` particles (values are overwritten by the passes).
+    pub fn resize(&mut self, n: usize, with_gradients: bool) {
+        self.rho.resize(n, 0.0);
+        self.v.resize(n, Vector::<D>::zeros());
+        self.v0.resize(n, Vector::<D>::zeros());
+        self.p.resize(n, 0.0);
+        self.c.resize(n, 0.0);
+        self.lambda.resize(n, 1.0);
+        self.b.resize(n, Matrix::<D>::identity());
+        let g = if with_gradients { n } else { 0 };
+        self.grad_rho.resize(g, Vector::<D>::zeros());
+        self.grad_v.resize(g, Matrix::<D>::zeros());
+    }
+}
+
+/// Kernel values of every neighbour pair (indexed like `NeighbourList::pairs`).
+#[derive(Clone, Debug, Default)]
+pub struct PairKernel<const D: usize> {
+    /// W_ij.
+    pub w: Vec<f64>,
+    /// ∇W_ij = ∇_{x_i} W(x_i − x_j), pointing from i towards j.
+    pub grad: Vec<Vector<D>>,
+}

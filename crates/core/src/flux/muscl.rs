@@ -1,0 +1,85 @@
+//! MUSCL reconstruction of primitive variables at the pair midpoint (SCHEME §3.2).
+
+/// A slope limiter L(a, b) (zero when ab ≤ 0); `FirstOrder` switches reconstruction off.
+pub trait Limiter: Copy + Send + Sync + 'static {
+    /// Name in case files.
+    const NAME: &'static str;
+    /// Whether slopes are used at all (false: first-order, no gradients computed).
+    const SECOND_ORDER: bool;
+    /// L(a, b).
+    fn limit(a: f64, b: f64) -> f64;
+}
+
+/// No reconstruction: the piecewise-constant (first-order Godunov) scheme.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FirstOrder;
+
+/// minmod: the most dissipative TVD limiter, robust at shocks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Minmod;
+
+/// van Leer's harmonic limiter 2ab/(a + b): the default.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct VanLeer;
+
+impl Limiter for FirstOrder {
+    const NAME: &'static str = "first_order";
+    const SECOND_ORDER: bool = false;
+    #[inline]
+    fn limit(_: f64, _: f64) -> f64 {
+        0.0
+    }
+}
+
+impl Limiter for Minmod {
+    const NAME: &'static str = "minmod";
+    const SECOND_ORDER: bool = true;
+    #[inline]
+    fn limit(a: f64, b: f64) -> f64 {
+        if a * b <= 0.0 {
+            0.0
+        } else if a.abs() < b.abs() {
+            a
+        } else {
+            b
+        }
+    }
+}
+
+impl Limiter for VanLeer {
+    const NAME: &'static str = "van_leer";
+    const SECOND_ORDER: bool = true;
+    #[inline]
+    fn limit(a: f64, b: f64) -> f64 {
+        if a * b <= 0.0 {
+            0.0
+        } else {
+            2.0 * a * b / (a + b)
+        }
+    }
+}
+
+/// Half the limited increment towards the midpoint, SCHEME §3.2: with Δ = φ_j − φ_i and the
+/// particle's slope projected on x_j − x_i (`projected`), δ = 2·projected − Δ and the
+/// reconstructed value is φ_i + ½ L(δ, Δ) (for j use −Δ and the slope projected on x_i − x_j).
+#[inline]
+pub fn limited_slope<L: Limiter>(projected: f64, delta: f64) -> f64 {
+    0.5 * L::limit(2.0 * projected - delta, delta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limiters_are_exact_for_linear_data_and_vanish_at_extrema() {
+        for l in [Minmod::limit, VanLeer::limit] {
+            assert_eq!(l(0.3, 0.3), 0.3);
+            assert_eq!(l(-0.3, 0.2), 0.0);
+        }
+        assert_eq!(limited_slope::<VanLeer>(1.0, 1.0), 0.5);
+        assert_eq!(limited_slope::<FirstOrder>(1.0, 1.0), 0.0);
+        assert_eq!(Minmod::limit(0.1, 0.5), 0.1);
+        assert!((VanLeer::limit(0.1, 0.5) - 2.0 * 0.05 / 0.6).abs() < 1e-15);
+    }
+}

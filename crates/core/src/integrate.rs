@@ -1,0 +1,187 @@
+//! Explicit time integration of the conserved particle state (SCHEME §3.4, §4.3).
+//!
+//! Knows nothing of the physics: it combines states and rates given by a right-hand side.
+
+use crate::Vector;
+use rayon::prelude::*;
+
+/// The integrated variables: positions, weights ω, masses ωρ and momenta ωρv.
+#[derive(Clone, Debug, Default)]
+pub struct State<const D: usize> {
+    /// Positions (not wrapped into periodic boxes during a step).
+    pub x: Vec<Vector<D>>,
+    /// Weights ω.
+    pub omega: Vec<f64>,
+    /// Masses ωρ.
+    pub mass: Vec<f64>,
+    /// Momenta ωρv.
+    pub momentum: Vec<Vector<D>>,
+}
+
+/// Time derivatives of a [`State`].
+#[derive(Clone, Debug, Default)]
+pub struct Rates<const D: usize> {
+    /// dx/dt = v0.
+    pub x: Vec<Vector<D>>,
+    /// dω/dt.
+    pub omega: Vec<f64>,
+    /// d(ωρ)/dt.
+    pub mass: Vec<f64>,
+    /// d(ωρv)/dt.
+    pub momentum: Vec<Vector<D>>,
+}
+
+impl<const D: usize> Rates<D> {
+    /// Resizes to `n` particles.
+    pub fn resize(&mut self, n: usize) {
+        self.x.resize(n, Vector::<D>::zeros());
+        self.omega.resize(n, 0.0);
+        self.mass.resize(n, 0.0);
+        self.momentum.resize(n, Vector::<D>::zeros());
+    }
+}
+
+impl<const D: usize> State<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// self = a·base + b·(stage + dt·rates): the building block of the SSP Runge–Kutta schemes.
+    fn combine(
+        &mut self,
+        a: f64,
+        base: &State<D>,
+        b: f64,
+        stage: &State<D>,
+        dt: f64,
+        rates: &Rates<D>,
+    ) {
+        let n = base.len();
+        self.x.resize(n, Vector::<D>::zeros());
+        self.omega.resize(n, 0.0);
+        self.mass.resize(n, 0.0);
+        self.momentum.resize(n, Vector::<D>::zeros());
+        let bdt = b * dt;
+        self.x
+            .par_iter_mut()
+            .zip(self.omega.par_iter_mut())
+            .zip(self.mass.par_iter_mut().zip(self.momentum.par_iter_mut()))
+            .enumerate()
+            .for_each(|(i, ((x, w), (m, q)))| {
+                *x = base.x[i] * a + (stage.x[i] + rates.x[i] * dt) * b;
+                *w = a * base.omega[i] + b * stage.omega[i] + bdt * rates.omega[i];
+                *m = a * base.mass[i] + b * stage.mass[i] + bdt * rates.mass[i];
+                *q = base.momentum[i] * a + (stage.momentum[i] + rates.momentum[i] * dt) * b;
+            });
+    }
+}
+
+/// The explicit integrators offered to cases.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// Forward Euler: the integrator γ-SPH-ALE's stability analysis covers (SCHEME §11.4).
+    ForwardEuler,
+    /// Two-stage strong-stability-preserving Runge–Kutta (Heun).
+    SspRk2,
+    /// Three-stage SSP Runge–Kutta (Shu & Osher 1988).
+    SspRk3,
+}
+
+impl Integrator {
+    /// Name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::ForwardEuler => "euler",
+            Integrator::SspRk2 => "ssp_rk2",
+            Integrator::SspRk3 => "ssp_rk3",
+        }
+    }
+
+    /// Number of right-hand-side evaluations per step.
+    pub fn stages(self) -> usize {
+        match self {
+            Integrator::ForwardEuler => 1,
+            Integrator::SspRk2 => 2,
+            Integrator::SspRk3 => 3,
+        }
+    }
+
+    /// Advances `u` by one step. `first_rates` holds L(u) already (it fixed the step `dt`);
+    /// `rhs` evaluates further stages into its second argument. `scratch` holds a copy of
+    /// the initial state afterwards (for rollback).
+    pub fn step<const D: usize>(
+        self,
+        u: &mut State<D>,
+        scratch: &mut [State<D>; 2],
+        first_rates: &Rates<D>,
+        rates: &mut Rates<D>,
+        dt: f64,
+        mut rhs: impl FnMut(&State<D>, &mut Rates<D>),
+    ) {
+        let [u0, stage] = scratch;
+        u0.clone_from(u);
+        match self {
+            Integrator::ForwardEuler => u.combine(0.0, u0, 1.0, u0, dt, first_rates),
+            Integrator::SspRk2 => {
+                stage.combine(0.0, u0, 1.0, u0, dt, first_rates);
+                rhs(stage, rates);
+                u.combine(0.5, u0, 0.5, stage, dt, rates);
+            }
+            Integrator::SspRk3 => {
+                u.combine(0.0, u0, 1.0, u0, dt, first_rates);
+                rhs(u, rates);
+                stage.combine(0.75, u0, 0.25, u, dt, rates);
+                rhs(stage, rates);
+                u.combine(1.0 / 3.0, u0, 2.0 / 3.0, stage, dt, rates);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// dy/dt = −y (mass variable): the observed orders are 1, 2, 3.
+    #[test]
+    fn orders_of_accuracy() {
+        for (integrator, order) in [
+            (Integrator::ForwardEuler, 1.0),
+            (Integrator::SspRk2, 2.0),
+            (Integrator::SspRk3, 3.0),
+        ] {
+            let mut errors = Vec::new();
+            for n in [40, 80] {
+                let dt = 1.0 / n as f64;
+                let mut u = State::<1> {
+                    x: vec![Vector::<1>::zeros()],
+                    omega: vec![1.0],
+                    mass: vec![1.0],
+                    momentum: vec![Vector::<1>::zeros()],
+                };
+                let mut scratch = [State::default(), State::default()];
+                let mut rates = Rates::<1>::default();
+                rates.resize(1);
+                let f = |s: &State<1>, r: &mut Rates<1>| r.mass[0] = -s.mass[0];
+                for _ in 0..n {
+                    let mut first = Rates::<1>::default();
+                    first.resize(1);
+                    f(&u, &mut first);
+                    integrator.step(&mut u, &mut scratch, &first, &mut rates, dt, f);
+                }
+                errors.push((u.mass[0] - (-1.0f64).exp()).abs());
+            }
+            let observed = (errors[0] / errors[1]).log2();
+            assert!(
+                (observed - order).abs() < 0.15,
+                "{integrator:?}: order {observed}"
+            );
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! HDF5 output (one file per run) with an XDMF sidecar for ParaView.
+//!
+//! Layout (documented in the README):
+//! - root attributes `case_toml` (resolved case text), `case_name`, `dimension`, `version`;
+//! - `/output/NNNNNN` per output time, attributes `time`, `step`, datasets `x` (N×d), `v` (N×d),
+//!   `rho`, `p`, `omega`, `m`, `id`, `kind`, rows in ascending id;
+//! - `/diagnostics/{time, step, mass, momentum (n×d), kinetic_energy, energy, rho_min, rho_max}`.
+//!
+//! The file is flushed after every output, so a run that stops early leaves every completed
+//! output readable.
+
+use crate::diagnostics::Diagnostics;
+use crate::simulation::Simulation;
+use hdf5::types::VarLenUnicode;
+use ndarray::{Array1, Array2};
+use std::path::{Path, PathBuf};
+
+/// An output file could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct OutputError {
+    /// The file concerned.
+    pub path: String,
+    /// What failed.
+    pub message: String,
+}
+
+/// One row of the diagnostics table.
+#[derive(Clone, Debug)]
+struct Row {
+    time: f64,
+    step: u64,
+    mass: f64,
+    momentum: Vec<f64>,
+    kinetic: f64,
+    energy: f64,
+    rho_min: f64,
+    rho_max: f64,
+}
+
+/// An open run file.
+pub struct OutputFile {
+    file: hdf5::File,
+    path: PathBuf,
+    dimension: usize,
+    frames: Vec<(String, f64, usize)>,
+    rows: Vec<Row>,
+}
+
+impl OutputFile {
+    /// Creates (truncates) `path` and writes the root attributes.
+    pub fn create(
+        path: &Path,
+        case_text: &str,
+        case_name: &str,
+        dimension: usize,
+    ) -> Result<Self, OutputError> {
+        let err = |e: hdf5::Error| OutputError {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let file = hdf5::File::create(path).map_err(err)?;
+        let text = |s: &str| {
+            s.parse::<VarLenUnicode>().map_err(|e| OutputError {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            })
+        };
+        file.new_attr::<VarLenUnicode>()
+            .create("case_toml")
+            .map_err(err)?
+            .write_scalar(&text(case_text)?)
+            .map_err(err)?;
+        file.new_attr::<VarLenUnicode>()
+            .create("case_name")
+            .map_err(err)?
+            .write_scalar(&text(case_name)?)
+            .map_err(err)?;
+        file.new_attr::<VarLenUnicode>()
+            .create("version")
+            .map_err(err)?
+            .write_scalar(&text(crate::VERSION)?)
+            .map_err(err)?;
+        file.new_attr::<u32>()
+            .create("dimension")
+            .map_err(err)?
+            .write_scalar(&(dimension as u32))
+            .map_err(err)?;
+        file.create_group("output").map_err(err)?;
+        file.create_group("diagnostics").map_err(err)?;
+        Ok(Self {
+            file,
+            path: path.to_path_buf(),
+            dimension,
+            frames: Vec::new(),
+            rows: Vec::new(),
+        })
+    }
+
+    /// Path of the HDF5 file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Path of the XDMF sidecar.
+    pub fn xdmf_path(&self) -> PathBuf {
+        self.path.with_extension("xdmf")
+    }
+
+    /// Writes the current state of `sim` as the next output, then the diagnostics table, then
+    /// flushes and rewrites the XDMF sidecar.
+    pub fn write<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+        diagnostics: &Diagnostics<D>,
+    ) -> Result<(), OutputError> {
+        self.write_frame(sim, diagnostics)
+            .map_err(|e| OutputError {
+                path: self.path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        self.write_xdmf().map_err(|e| OutputError {
+            path: self.xdmf_path().display().to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    fn write_frame<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+        d: &Diagnostics<D>,
+    ) -> hdf5::Result<()> {
+        let p = &sim.particles;
+        let order = p.id_order();
+        let n = order.len();
+        let name = format!("{:06}", self.frames.len());
+        let group = self.file.group("output")?.create_group(&name)?;
+        group
+            .new_attr::<f64>()
+            .create("time")?
+            .write_scalar(&sim.time)?;
+        group
+            .new_attr::<u64>()
+            .create("step")?
+            .write_scalar(&sim.step)?;
+        let vectors = |f: &dyn Fn(usize) -> nalgebra::SVector<f64, D>| {
+            Array2::from_shape_fn((n, D), |(k, a)| f(order[k])[a])
+        };
+        let scalars = |f: &dyn Fn(usize) -> f64| Array1::from_iter(order.iter().map(|&i| f(i)));
+        let pressure = sim.pressure();
+        let write2 = |name: &str, data: Array2<f64>| {
+            group
+                .new_dataset_builder()
+                .with_data(&data)
+                .create(name)
+                .map(|_| ())
+        };
+        let write1 = |name: &str, data: Array1<f64>| {
+            group
+                .new_dataset_builder()
+                .with_data(&data)
+                .create(name)
+                .map(|_| ())
+        };
+        write2("x", vectors(&|i| p.x[i]))?;
+        write2("v", vectors(&|i| p.v[i]))?;
+        write1("rho", scalars(&|i| p.rho[i]))?;
+        write1("p", scalars(&|i| pressure[i]))?;
+        write1("omega", scalars(&|i| p.omega[i]))?;
+        write1("m", scalars(&|i| p.mass(i)))?;
+        let ids = Array1::from_iter(order.iter().map(|&i| p.id[i]));
+        group.new_dataset_builder().with_data(&ids).create("id")?;
+        let kinds = Array1::from_iter(order.iter().map(|&i| p.kind[i] as u8));
+        group
+            .new_dataset_builder()
+            .with_data(&kinds)
+            .create("kind")?;
+        self.frames.push((name, sim.time, n));
+        self.rows.push(Row {
+            time: d.time,
+            step: d.step,
+            mass: d.mass,
+            momentum: d.momentum.iter().copied().collect(),
+            kinetic: d.kinetic,
+            energy: d.energy,
+            rho_min: d.rho_min,
+            rho_max: d.rho_max,
+        });
+        self.write_diagnostics()?;
+        self.file.flush()
+    }
+
+    fn write_diagnostics(&self) -> hdf5::Result<()> {
+        let g = self.file.group("diagnostics")?;
+        let column = |name: &str, f: &dyn Fn(&Row) -> f64| -> hdf5::Result<()> {
+            if g.link_exists(name) {
+                g.unlink(name)?;
+            }
+            let data = Array1::from_iter(self.rows.iter().map(f));
+            g.new_dataset_builder()
+                .with_data(&data)
+                .create(name)
+                .map(|_| ())
+        };
+        column("time", &|r| r.time)?;
+        column("mass", &|r| r.mass)?;
+        column("kinetic_energy", &|r| r.kinetic)?;
+        column("energy", &|r| r.energy)?;
+        column("rho_min", &|r| r.rho_min)?;
+        column("rho_max", &|r| r.rho_max)?;
+        for name in ["step", "momentum"] {
+            if g.link_exists(name) {
+                g.unlink(name)?;
+            }
+        }
+        let steps = Array1::from_iter(self.rows.iter().map(|r| r.step));
+        g.new_dataset_builder().with_data(&steps).create("step")?;
+        let momentum = Array2::from_shape_fn((self.rows.len(), self.dimension), |(k, a)| {
+            self.rows[k].momentum[a]
+        });
+        g.new_dataset_builder()
+            .with_data(&momentum)
+            .create("momentum")?;
+        Ok(())
+    }
+
+    fn write_xdmf(&self) -> std::io::Result<()> {
+        let h5 = self
+            .path
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let d = self.dimension;
+        let geometry = if d == 2 { "XY" } else { "XYZ" };
+        let mut xml = String::from(
+            "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+        );
+        for (name, time, n) in &self.frames {
+            let item = |field: &str, dims: &str, ty: &str, prec: usize| {
+                format!(
+                    "<DataItem Dimensions=\"{dims}\" NumberType=\"{ty}\" Precision=\"{prec}\" Format=\"HDF\">{h5}:/output/{name}/{field}</DataItem>"
+                )
+            };
+            xml.push_str(&format!(
+                "   <Grid Name=\"{name}\" GridType=\"Uniform\">\n    <Time Value=\"{time:e}\"/>\n"
+            ));
+            xml.push_str(&format!("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\"/>\n"));
+            xml.push_str(&format!(
+                "    <Geometry GeometryType=\"{geometry}\">{}</Geometry>\n",
+                item("x", &format!("{n} {d}"), "Float", 8)
+            ));
+            xml.push_str(&format!(
+                "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n",
+                item("v", &format!("{n} {d}"), "Float", 8)
+            ));
+            for field in ["rho", "p", "omega", "m"] {
+                xml.push_str(&format!(
+                    "    <Attribute Name=\"{field}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+                    item(field, &n.to_string(), "Float", 8)
+                ));
+            }
+            xml.push_str(&format!(
+                "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+                item("id", &n.to_string(), "UInt", 8)
+            ));
+            xml.push_str(&format!(
+                "    <Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+                item("kind", &n.to_string(), "UChar", 1)
+            ));
+            xml.push_str("   </Grid>\n");
+        }
+        xml.push_str("  </Grid>\n </Domain>\n</Xdmf>\n");
+        // Write then rename, so ParaView never sees a half-written sidecar.
+        let target = self.xdmf_path();
+        let tmp = target.with_extension("xdmf.tmp");
+        std::fs::write(&tmp, xml)?;
+        std::fs::rename(tmp, target)
+    }
+}

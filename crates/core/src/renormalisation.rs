@@ -1,0 +1,161 @@
+//! Renormalisation matrices B_i = E_i⁻¹ (Lanson & Vila 2008, SCHEME §2.4) with the free-surface
+//! clamp (§2.4, §12 F8), and the pair gradient A_ij used by the conservative fluxes.
+
+use crate::{Matrix, Vector};
+
+/// Plain kernel gradient: A_ij = ∇W_ij.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Plain<const D: usize>;
+
+/// Symmetrised renormalisation A_ij = ½(B_i + B_j)∇W_ij, antisymmetric (SCHEME §2.4).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Symmetric<const D: usize>;
+
+/// One-sided A_ij = B_i∇W_ij: consistent but **not** antisymmetric, so it does not conserve
+/// momentum (SCHEME §10.2). It exists to show, in the conservation tests, why [`Symmetric`]
+/// is needed; case files cannot select it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OneSided<const D: usize>;
+
+/// How the pair gradient A_ij is formed from ∇W_ij and the particles' B matrices.
+pub trait PairGradient<const D: usize>: Copy + Send + Sync + 'static {
+    /// Name for output and messages.
+    const NAME: &'static str;
+    /// Whether B_i must be computed at all.
+    const RENORMALISED: bool;
+    /// Whether A_ji = −A_ij.
+    const ANTISYMMETRIC: bool;
+    /// A_ij as used in the update of particle i (∇W_ij points from i to j).
+    fn a_ij(b_i: &Matrix<D>, b_j: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D>;
+}
+
+impl<const D: usize> PairGradient<D> for Plain<D> {
+    const NAME: &'static str = "none";
+    const RENORMALISED: bool = false;
+    const ANTISYMMETRIC: bool = true;
+    #[inline]
+    fn a_ij(_: &Matrix<D>, _: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
+        *grad_ij
+    }
+}
+
+impl<const D: usize> PairGradient<D> for Symmetric<D> {
+    const NAME: &'static str = "symmetric";
+    const RENORMALISED: bool = true;
+    const ANTISYMMETRIC: bool = true;
+    #[inline]
+    fn a_ij(b_i: &Matrix<D>, b_j: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
+        (b_i + b_j) * grad_ij * 0.5
+    }
+}
+
+impl<const D: usize> PairGradient<D> for OneSided<D> {
+    const NAME: &'static str = "one_sided";
+    const RENORMALISED: bool = true;
+    const ANTISYMMETRIC: bool = false;
+    #[inline]
+    fn a_ij(b_i: &Matrix<D>, _: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
+        b_i * grad_ij
+    }
+}
+
+/// Eigenvalues of a symmetric matrix (ascending) and the matching unit eigenvectors (columns),
+/// by cyclic Jacobi rotations: exact enough after a handful of sweeps for D ≤ 3.
+pub fn symmetric_eigen<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
+    let mut a = *m;
+    let mut v = Matrix::<D>::identity();
+    for _sweep in 0..12 {
+        let mut off = 0.0;
+        for p in 0..D {
+            for q in p + 1..D {
+                off += a[(p, q)] * a[(p, q)];
+            }
+        }
+        if off <= 1e-30 * (a.norm_squared() + 1e-300) {
+            break;
+        }
+        for p in 0..D {
+            for q in p + 1..D {
+                let apq = a[(p, q)];
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..D {
+                    let akp = a[(k, p)];
+                    let akq = a[(k, q)];
+                    a[(k, p)] = c * akp - s * akq;
+                    a[(k, q)] = s * akp + c * akq;
+                }
+                for k in 0..D {
+                    let apk = a[(p, k)];
+                    let aqk = a[(q, k)];
+                    a[(p, k)] = c * apk - s * aqk;
+                    a[(q, k)] = s * apk + c * aqk;
+                }
+                for k in 0..D {
+                    let vkp = v[(k, p)];
+                    let vkq = v[(k, q)];
+                    v[(k, p)] = c * vkp - s * vkq;
+                    v[(k, q)] = s * vkp + c * vkq;
+                }
+            }
+        }
+    }
+    let mut idx: [usize; D] = std::array::from_fn(|k| k);
+    idx.sort_by(|&x, &y| a[(x, x)].total_cmp(&a[(y, y)]));
+    let values = Vector::<D>::from_fn(|k, _| a[(idx[k], idx[k])]);
+    let vectors = Matrix::<D>::from_fn(|r, c| v[(r, idx[c])]);
+    (values, vectors)
+}
+
+/// Smallest eigenvalue of sym(E): ≈ 1 in the bulk, → 0 at a free surface (Marrone 2010).
+pub fn lambda_min<const D: usize>(e: &Matrix<D>) -> f64 {
+    let sym = (e + e.transpose()) * 0.5;
+    symmetric_eigen(&sym).0[0]
+}
+
+/// B_i from E_i with the clamp of §12 F8: identity where λ_min(sym E_i) < `lambda_clamp`
+/// (sparse or one-sided neighbourhoods), E_i⁻¹ otherwise. Since |E x| ≥ λ_min |x|,
+/// ‖B_i‖ ≤ 1/`lambda_clamp`.
+pub fn clamped_inverse<const D: usize>(e: &Matrix<D>, lambda: f64, lambda_clamp: f64) -> Matrix<D> {
+    if lambda < lambda_clamp {
+        return Matrix::<D>::identity();
+    }
+    e.try_inverse().unwrap_or_else(Matrix::<D>::identity)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobi_recovers_eigenpairs() {
+        let m = Matrix::<3>::new(4.0, 1.0, 0.5, 1.0, 3.0, -0.2, 0.5, -0.2, 1.0);
+        let (vals, vecs) = symmetric_eigen(&m);
+        assert!(vals[0] <= vals[1] && vals[1] <= vals[2]);
+        for k in 0..3 {
+            let v = vecs.column(k).into_owned();
+            assert!((m * v - v * vals[k]).norm() < 1e-12);
+        }
+        assert!(((vals[0] + vals[1] + vals[2]) - 8.0).abs() < 1e-12);
+        let (v2, _) = symmetric_eigen(&Matrix::<2>::new(2.0, 0.0, 0.0, 0.5));
+        assert_eq!((v2[0], v2[1]), (0.5, 2.0));
+    }
+
+    #[test]
+    fn clamp_falls_back_to_identity() {
+        let e = Matrix::<2>::new(0.3, 0.0, 0.0, 1.0);
+        assert_eq!(
+            clamped_inverse(&e, lambda_min(&e), 0.4),
+            Matrix::<2>::identity()
+        );
+        let e = Matrix::<2>::new(0.8, 0.1, 0.0, 1.0);
+        let b = clamped_inverse(&e, lambda_min(&e), 0.4);
+        assert!((b * e - Matrix::<2>::identity()).norm() < 1e-14);
+    }
+}

@@ -1,0 +1,310 @@
+//! The SPH-ALE right-hand side (SCHEME §1.3, §3, §12 F2): one generic pass structure,
+//! monomorphised once per run over kernel, equation of state, flux and pair gradient.
+//!
+//! Stage flow: neighbours → kernel values → EOS → E_i, B_i → v0 → slopes → pair fluxes
+//! (computed once per pair) → per-particle gather of the rates.
+
+use crate::eos::EquationOfState;
+use crate::fields::{Fields, PairKernel};
+use crate::flux::{NumericalFlux, PairFlux};
+use crate::integrate::{Rates, State};
+use crate::kernel::{Kernel, SmoothingKernel};
+use crate::neighbors::NeighbourList;
+use crate::renormalisation::{PairGradient, clamped_inverse, lambda_min};
+use crate::transport::{TransportInput, TransportVelocity};
+use crate::{Domain, Matrix, Vector};
+use rayon::prelude::*;
+use std::marker::PhantomData;
+
+/// Per-stage extremes that set the time step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StageInfo {
+    /// Largest sound speed max_i c_i (SCHEME §12 F11).
+    pub c_max: f64,
+    /// Largest relative speed max_i |v_i − v0_i|.
+    pub w_max: f64,
+    /// Largest particle speed max_i |v_i|.
+    pub v_max: f64,
+}
+
+/// Scratch storage reused by every stage, so a running step allocates nothing new.
+#[derive(Debug, Default)]
+pub struct Workspace<const D: usize> {
+    /// Pairs of the last evaluated stage.
+    pub neighbours: NeighbourList<D>,
+    /// Kernel values of those pairs.
+    pub kernel: PairKernel<D>,
+    /// Derived per-particle fields of the last stage.
+    pub fields: Fields<D>,
+    /// Exchange 2ω_iω_j G·A_ij (and the ALE volume term) subtracted from the pair's lower member.
+    exchange: Vec<(PairFlux<D>, f64)>,
+    /// The same for the upper member, only for non-antisymmetric pair gradients.
+    exchange_upper: Vec<(PairFlux<D>, f64)>,
+}
+
+/// Physics a case switches on; applied per particle, so absent terms cost nothing per pair.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BodyForce<const D: usize> {
+    /// Gravity g, if any.
+    pub gravity: Option<Vector<D>>,
+}
+
+/// The fluid right-hand side for kernel `K`, EOS `E`, flux `F` and pair gradient `A`.
+pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
+    /// Kernel bound to h.
+    pub kernel: SmoothingKernel<K, D>,
+    /// Equation of state.
+    pub eos: E,
+    /// Numerical flux.
+    pub flux: F,
+    /// B_i falls back to the identity below this λ_min (SCHEME §12 F8).
+    pub lambda_clamp: f64,
+    /// Body forces.
+    pub body: BodyForce<D>,
+    _gradient: PhantomData<A>,
+}
+
+impl<K, E, F, A, const D: usize> FluidScheme<K, E, F, A, D>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: NumericalFlux<D>,
+    A: PairGradient<D>,
+{
+    /// Assembles the scheme.
+    pub fn new(
+        kernel: SmoothingKernel<K, D>,
+        eos: E,
+        flux: F,
+        lambda_clamp: f64,
+        body: BodyForce<D>,
+    ) -> Self {
+        Self {
+            kernel,
+            eos,
+            flux,
+            lambda_clamp,
+            body,
+            _gradient: PhantomData,
+        }
+    }
+
+    /// Evaluates L(state) into `rates`.
+    pub fn evaluate(
+        &self,
+        state: &State<D>,
+        domain: &Domain<D>,
+        transport: &dyn TransportVelocity<D>,
+        ws: &mut Workspace<D>,
+        rates: &mut Rates<D>,
+    ) -> StageInfo {
+        let n = state.len();
+        ws.neighbours.build(&state.x, domain, self.kernel.support());
+        self.kernel_values(ws);
+        ws.fields.resize(n, F::NEEDS_GRADIENTS);
+        self.equation_of_state(state, &mut ws.fields);
+        if A::RENORMALISED || F::NEEDS_GRADIENTS {
+            self.renormalisation(state, ws);
+        }
+        let mut v0 = std::mem::take(&mut ws.fields.v0);
+        transport.compute(
+            &TransportInput {
+                fields: &ws.fields,
+                omega: &state.omega,
+                neighbours: &ws.neighbours,
+                kernel: &ws.kernel,
+            },
+            &mut v0,
+        );
+        ws.fields.v0 = v0;
+        if F::NEEDS_GRADIENTS {
+            Self::slopes(state, ws);
+        }
+        self.pair_fluxes(state, ws);
+        self.gather(state, ws, rates);
+        let f = &ws.fields;
+        let (c_max, w_max, v_max) = (0..n)
+            .into_par_iter()
+            .map(|i| (f.c[i], (f.v[i] - f.v0[i]).norm(), f.v[i].norm()))
+            .reduce(
+                || (0.0, 0.0, 0.0),
+                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
+        StageInfo {
+            c_max,
+            w_max,
+            v_max,
+        }
+    }
+
+    fn kernel_values(&self, ws: &mut Workspace<D>) {
+        let pairs = &ws.neighbours.pairs;
+        ws.kernel.w.clear();
+        ws.kernel
+            .w
+            .par_extend(pairs.par_iter().map(|p| self.kernel.value(p.r)));
+        ws.kernel.grad.clear();
+        ws.kernel.grad.par_extend(
+            pairs
+                .par_iter()
+                .map(|p| p.rij * self.kernel.gradient_over_r(p.r)),
+        );
+    }
+
+    fn equation_of_state(&self, state: &State<D>, f: &mut Fields<D>) {
+        f.rho
+            .par_iter_mut()
+            .zip(f.v.par_iter_mut())
+            .zip(f.p.par_iter_mut().zip(f.c.par_iter_mut()))
+            .enumerate()
+            .for_each(|(i, ((rho, v), (p, c)))| {
+                *rho = state.mass[i] / state.omega[i];
+                *v = state.momentum[i] / state.mass[i];
+                (*p, *c) = self.eos.pressure_and_sound_speed(*rho);
+            });
+    }
+
+    /// E_i = Σ_j ω_j ∇W_ij ⊗ (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (§2.4).
+    fn renormalisation(&self, state: &State<D>, ws: &mut Workspace<D>) {
+        let (nl, kern) = (&ws.neighbours, &ws.kernel);
+        let clamp = self.lambda_clamp;
+        ws.fields
+            .lambda
+            .par_iter_mut()
+            .zip(ws.fields.b.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (lambda, b))| {
+                let mut e = Matrix::<D>::zeros();
+                nl.for_each(i, |nb| {
+                    // (sign ∇W)(−sign r_ij)ᵀ: the signs cancel.
+                    let p = &nl.pairs[nb.pair];
+                    e -= kern.grad[nb.pair] * p.rij.transpose() * state.omega[nb.j];
+                });
+                *lambda = lambda_min(&e);
+                *b = if A::RENORMALISED {
+                    clamped_inverse(&e, *lambda, clamp)
+                } else {
+                    Matrix::<D>::identity()
+                };
+            });
+    }
+
+    /// Renormalised gradients D^R ρ and D^R v for MUSCL (§2.4, §3.2).
+    fn slopes(state: &State<D>, ws: &mut Workspace<D>) {
+        let (nl, kern) = (&ws.neighbours, &ws.kernel);
+        let f = &mut ws.fields;
+        let (rho, v, b) = (&f.rho, &f.v, &f.b);
+        f.grad_rho
+            .par_iter_mut()
+            .zip(f.grad_v.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (gr, gv))| {
+                let mut sr = Vector::<D>::zeros();
+                let mut sv = Matrix::<D>::zeros();
+                nl.for_each(i, |nb| {
+                    let g = kern.grad[nb.pair] * (nb.sign * state.omega[nb.j]);
+                    sr += g * (rho[nb.j] - rho[i]);
+                    sv += (v[nb.j] - v[i]) * g.transpose();
+                });
+                *gr = b[i] * sr;
+                *gv = sv * b[i].transpose();
+            });
+    }
+
+    /// The exchange of one pair as seen by `i` (with `j` its partner, `rij` = x_i − x_j,
+    /// `grad` = ∇W_ij): 2ω_iω_j G·A_ij and ω_iω_j ((v0−v)_i + (v0−v)_j)·A_ij (§12 F2).
+    #[inline]
+    fn exchange(
+        &self,
+        state: &State<D>,
+        f: &Fields<D>,
+        i: usize,
+        j: usize,
+        rij: &Vector<D>,
+        grad: &Vector<D>,
+    ) -> (PairFlux<D>, f64) {
+        let a = A::a_ij(&f.b[i], &f.b[j], grad);
+        let flux = self.flux.pair_flux(&self.eos, f, i, j, rij, &a);
+        let ww = state.omega[i] * state.omega[j];
+        let ale = (f.v0[i] - f.v[i] + f.v0[j] - f.v[j]).dot(&a) * ww;
+        (
+            PairFlux {
+                mass: 2.0 * ww * flux.mass,
+                momentum: flux.momentum * (2.0 * ww),
+            },
+            ale,
+        )
+    }
+
+    fn pair_fluxes(&self, state: &State<D>, ws: &mut Workspace<D>) {
+        let (pairs, grad, f) = (&ws.neighbours.pairs, &ws.kernel.grad, &ws.fields);
+        ws.exchange.clear();
+        ws.exchange.par_extend(
+            pairs
+                .par_iter()
+                .zip(grad.par_iter())
+                .map(|(p, g)| self.exchange(state, f, p.i as usize, p.j as usize, &p.rij, g)),
+        );
+        ws.exchange_upper.clear();
+        if !A::ANTISYMMETRIC {
+            ws.exchange_upper.par_extend(
+                pairs.par_iter().zip(grad.par_iter()).map(|(p, g)| {
+                    self.exchange(state, f, p.j as usize, p.i as usize, &-p.rij, &-g)
+                }),
+            );
+        }
+    }
+
+    /// Sums the pair exchanges into the rates of each particle, adds the Lagrangian part of
+    /// the volume equation (§12 F2) and the body forces.
+    fn gather(&self, state: &State<D>, ws: &Workspace<D>, rates: &mut Rates<D>) {
+        rates.resize(state.len());
+        let (nl, kern, f) = (&ws.neighbours, &ws.kernel, &ws.fields);
+        let (lower, upper) = (&ws.exchange, &ws.exchange_upper);
+        let gravity = self.body.gravity;
+        rates
+            .x
+            .par_iter_mut()
+            .zip(f.v0.par_iter())
+            .for_each(|(dx, v0)| *dx = *v0);
+        rates
+            .mass
+            .par_iter_mut()
+            .zip(rates.momentum.par_iter_mut())
+            .zip(rates.omega.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((dm, dq), dw))| {
+                let mut m = 0.0;
+                let mut q = Vector::<D>::zeros();
+                let mut ale = 0.0;
+                let mut div = 0.0;
+                nl.for_each(i, |nb| {
+                    let (flux, vol) = if nb.sign > 0.0 {
+                        lower[nb.pair]
+                    } else if A::ANTISYMMETRIC {
+                        let (fl, vol) = lower[nb.pair];
+                        (
+                            PairFlux {
+                                mass: -fl.mass,
+                                momentum: -fl.momentum,
+                            },
+                            -vol,
+                        )
+                    } else {
+                        upper[nb.pair]
+                    };
+                    m -= flux.mass;
+                    q -= flux.momentum;
+                    ale += vol;
+                    let g = f.b[i] * kern.grad[nb.pair] * nb.sign;
+                    div += state.omega[nb.j] * (f.v[nb.j] - f.v[i]).dot(&g);
+                });
+                *dm = m;
+                *dq = q;
+                if let Some(g) = gravity {
+                    *dq += g * state.mass[i];
+                }
+                *dw = state.omega[i] * div + ale;
+            });
+    }
+}

@@ -1,0 +1,432 @@
+//! A running simulation: particles, clock, the monomorphised scheme behind one trait object
+//! (called once per stage, never per pair), time-step control and instability detection.
+
+use crate::diagnostics::{Diagnostics, deterministic_sum};
+use crate::eos::EquationOfState;
+use crate::flux::NumericalFlux;
+use crate::integrate::{Integrator, Rates, State};
+use crate::kernel::Kernel;
+use crate::particles::Particles;
+use crate::renormalisation::PairGradient;
+use crate::scheme::{FluidScheme, StageInfo, Workspace};
+use crate::transport::TransportVelocity;
+use crate::{Domain, Vector};
+use rayon::prelude::*;
+
+/// The scheme and its scratch space, seen through the operations a simulation needs.
+pub trait Engine<const D: usize>: Send + Sync {
+    /// Evaluates the right-hand side of `state`.
+    fn evaluate(
+        &mut self,
+        state: &State<D>,
+        domain: &Domain<D>,
+        transport: &dyn TransportVelocity<D>,
+        rates: &mut Rates<D>,
+    ) -> StageInfo;
+    /// Scratch space of the last evaluation (neighbours, fields).
+    fn workspace(&self) -> &Workspace<D>;
+    /// Pressure p(ρ).
+    fn pressure(&self, rho: f64) -> f64;
+    /// Specific potential energy e(ρ).
+    fn specific_energy(&self, rho: f64) -> f64;
+    /// Smoothing length h.
+    fn smoothing_length(&self) -> f64;
+    /// Gravity, if the case has it.
+    fn gravity(&self) -> Option<Vector<D>>;
+}
+
+struct SchemeEngine<K: Kernel, E, F, A, const D: usize> {
+    scheme: FluidScheme<K, E, F, A, D>,
+    workspace: Workspace<D>,
+}
+
+impl<K, E, F, A, const D: usize> Engine<D> for SchemeEngine<K, E, F, A, D>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: NumericalFlux<D>,
+    A: PairGradient<D>,
+{
+    fn evaluate(
+        &mut self,
+        state: &State<D>,
+        domain: &Domain<D>,
+        transport: &dyn TransportVelocity<D>,
+        rates: &mut Rates<D>,
+    ) -> StageInfo {
+        self.scheme
+            .evaluate(state, domain, transport, &mut self.workspace, rates)
+    }
+    fn workspace(&self) -> &Workspace<D> {
+        &self.workspace
+    }
+    fn pressure(&self, rho: f64) -> f64 {
+        self.scheme.eos.pressure(rho)
+    }
+    fn specific_energy(&self, rho: f64) -> f64 {
+        self.scheme.eos.energy(rho)
+    }
+    fn smoothing_length(&self) -> f64 {
+        self.scheme.kernel.h()
+    }
+    fn gravity(&self) -> Option<Vector<D>> {
+        self.scheme.body.gravity
+    }
+}
+
+/// Boxes a concrete scheme as an [`Engine`].
+pub fn engine<K, E, F, A, const D: usize>(scheme: FluidScheme<K, E, F, A, D>) -> Box<dyn Engine<D>>
+where
+    K: Kernel,
+    E: EquationOfState,
+    F: NumericalFlux<D>,
+    A: PairGradient<D>,
+{
+    Box::new(SchemeEngine {
+        scheme,
+        workspace: Workspace::default(),
+    })
+}
+
+/// Time-step rule: Δt = cfl · h / max_i(c_i + |v_i − v0_i|), and Δt ≤ 0.25 √(h/|g|).
+#[derive(Clone, Copy, Debug)]
+pub struct TimeStepControl {
+    /// Courant number relative to h.
+    pub cfl: f64,
+    /// Optional hard cap on Δt.
+    pub max_dt: Option<f64>,
+}
+
+/// A run that went unstable: which particle, which quantity, which step.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the run went unstable at step {step} (t = {time:.6e}): particle id {id} at {position} has {quantity} = {value:e}; the state was rolled back to the previous step (t = {last_good_time:.6e}). Try a smaller time.cfl or a finer resolution.dx"
+)]
+pub struct Instability {
+    /// The step that failed.
+    pub step: u64,
+    /// The time the failed step would have reached.
+    pub time: f64,
+    /// Id of the first bad particle.
+    pub id: u64,
+    /// Its position before the step, formatted.
+    pub position: String,
+    /// Which quantity went bad.
+    pub quantity: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Time of the state that was kept.
+    pub last_good_time: f64,
+}
+
+/// What a step did.
+#[derive(Clone, Copy, Debug)]
+pub struct StepReport {
+    /// The step size used.
+    pub dt: f64,
+    /// Extremes of the first stage.
+    pub info: StageInfo,
+}
+
+/// Every how many steps particles are re-sorted by cell for memory locality.
+const REORDER_INTERVAL: u64 = 16;
+
+/// A simulation in dimension `D`.
+pub struct Simulation<const D: usize> {
+    /// The particles at `time`.
+    pub particles: Particles<D>,
+    /// Simulated time.
+    pub time: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// The box and its periodic axes.
+    pub domain: Domain<D>,
+    integrator: Integrator,
+    control: TimeStepControl,
+    engine: Box<dyn Engine<D>>,
+    transport: Box<dyn TransportVelocity<D>>,
+    pool: Option<rayon::ThreadPool>,
+    u: State<D>,
+    scratch: [State<D>; 2],
+    first_rates: Rates<D>,
+    rates: Rates<D>,
+    last_dt: f64,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Assembles a simulation; `threads` = None uses rayon's global pool.
+    pub fn new(
+        particles: Particles<D>,
+        domain: Domain<D>,
+        engine: Box<dyn Engine<D>>,
+        transport: Box<dyn TransportVelocity<D>>,
+        integrator: Integrator,
+        control: TimeStepControl,
+        threads: Option<usize>,
+    ) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let pool = match threads {
+            Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build()?),
+            None => None,
+        };
+        Ok(Self {
+            particles,
+            time: 0.0,
+            step: 0,
+            domain,
+            integrator,
+            control,
+            engine,
+            transport,
+            pool,
+            u: State::default(),
+            scratch: [State::default(), State::default()],
+            first_rates: Rates::default(),
+            rates: Rates::default(),
+            last_dt: 0.0,
+        })
+    }
+
+    /// Runs `f` inside this simulation's thread pool.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => pool.install(f),
+            None => f(),
+        }
+    }
+
+    /// Number of threads the simulation computes with.
+    pub fn threads(&self) -> usize {
+        self.install(rayon::current_num_threads)
+    }
+
+    /// The step size of the last completed step (0 before the first).
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
+    /// The transport-velocity model's name.
+    pub fn transport_name(&self) -> &'static str {
+        self.transport.name()
+    }
+
+    /// Smoothing length h.
+    pub fn smoothing_length(&self) -> f64 {
+        self.engine.smoothing_length()
+    }
+
+    /// Advances one step, never past `t_max`. On instability the state is rolled back.
+    pub fn step(&mut self, t_max: f64) -> Result<StepReport, Instability> {
+        let pool = self.pool.take();
+        let result = match &pool {
+            Some(p) => p.install(|| self.step_inner(t_max)),
+            None => self.step_inner(t_max),
+        };
+        self.pool = pool;
+        result
+    }
+
+    /// Steps until `time` reaches `t`, calling `on_step` after each step; stops early (and
+    /// returns `Ok(false)`) when `on_step` returns false.
+    pub fn advance_to(
+        &mut self,
+        t: f64,
+        mut on_step: impl FnMut(&Self, &StepReport) -> bool,
+    ) -> Result<bool, Instability> {
+        while self.time < t {
+            let report = self.step(t)?;
+            if !on_step(self, &report) {
+                return Ok(self.time >= t);
+            }
+        }
+        Ok(true)
+    }
+
+    fn step_inner(&mut self, t_max: f64) -> Result<StepReport, Instability> {
+        if self.step % REORDER_INTERVAL == 0 && self.step > 0 {
+            let order = self.engine.workspace().neighbours.cell_order();
+            if order.len() == self.particles.len() {
+                let order = order.to_vec();
+                self.particles.permute(&order);
+            }
+        }
+        self.load_state();
+        let info = self.engine.evaluate(
+            &self.u,
+            &self.domain,
+            &*self.transport,
+            &mut self.first_rates,
+        );
+        let dt = self.time_step(&info, t_max);
+        let (engine, transport, domain) = (&mut self.engine, &*self.transport, &self.domain);
+        self.integrator.step(
+            &mut self.u,
+            &mut self.scratch,
+            &self.first_rates,
+            &mut self.rates,
+            dt,
+            |s, r| {
+                engine.evaluate(s, domain, transport, r);
+            },
+        );
+        if let Some(bad) = self.first_invalid() {
+            return Err(self.instability(bad, dt));
+        }
+        self.store_state();
+        self.time = if t_max - (self.time + dt) <= 1e-12 * t_max.abs() {
+            t_max
+        } else {
+            self.time + dt
+        };
+        self.step += 1;
+        self.last_dt = dt;
+        Ok(StepReport { dt, info })
+    }
+
+    fn time_step(&self, info: &StageInfo, t_max: f64) -> f64 {
+        let h = self.engine.smoothing_length();
+        let mut dt = self.control.cfl * h / (info.c_max + info.w_max);
+        if let Some(g) = self.engine.gravity() {
+            let g = g.norm();
+            if g > 0.0 {
+                dt = dt.min(0.25 * (h / g).sqrt());
+            }
+        }
+        if let Some(cap) = self.control.max_dt {
+            dt = dt.min(cap);
+        }
+        let remaining = t_max - self.time;
+        // Land exactly on t_max instead of leaving a sliver step behind.
+        if remaining <= dt {
+            remaining
+        } else if remaining < 2.0 * dt {
+            0.5 * remaining
+        } else {
+            dt
+        }
+    }
+
+    fn load_state(&mut self) {
+        let p = &self.particles;
+        let u = &mut self.u;
+        u.x.clone_from(&p.x);
+        u.omega.clone_from(&p.omega);
+        u.mass.clear();
+        u.mass
+            .extend(p.omega.iter().zip(&p.rho).map(|(w, r)| w * r));
+        u.momentum.clear();
+        u.momentum
+            .extend(u.mass.iter().zip(&p.v).map(|(m, v)| v * *m));
+    }
+
+    fn store_state(&mut self) {
+        let (u, p, domain) = (&self.u, &mut self.particles, &self.domain);
+        p.x.par_iter_mut()
+            .zip(u.x.par_iter())
+            .for_each(|(x, ux)| *x = domain.wrap(*ux));
+        p.omega.clone_from(&u.omega);
+        p.rho
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = u.mass[i] / u.omega[i]);
+        p.v.par_iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = u.momentum[i] / u.mass[i]);
+    }
+
+    /// The first particle whose new state is not physical, with the quantity and value.
+    fn first_invalid(&self) -> Option<(usize, &'static str, f64)> {
+        let u = &self.u;
+        (0..u.len())
+            .into_par_iter()
+            .find_first(|&i| !valid(u, i))
+            .map(|i| {
+                if !(u.mass[i] > 0.0 && u.mass[i].is_finite()) {
+                    (i, "mass", u.mass[i])
+                } else if !(u.omega[i] > 0.0 && u.omega[i].is_finite()) {
+                    (i, "volume", u.omega[i])
+                } else if !(u.mass[i] / u.omega[i]).is_finite() {
+                    (i, "density", u.mass[i] / u.omega[i])
+                } else if !u.momentum[i].iter().all(|c| c.is_finite()) {
+                    (i, "velocity", u.momentum[i].norm() / u.mass[i])
+                } else {
+                    (i, "position", u.x[i].norm())
+                }
+            })
+    }
+
+    fn instability(
+        &mut self,
+        (i, quantity, value): (usize, &'static str, f64),
+        dt: f64,
+    ) -> Instability {
+        // `scratch[0]` holds the state at the start of the step; the particles were not touched.
+        Instability {
+            step: self.step + 1,
+            time: self.time + dt,
+            id: self.particles.id[i],
+            position: format!("{:?}", self.particles.x[i].as_slice()),
+            quantity,
+            value,
+            last_good_time: self.time,
+        }
+    }
+
+    /// Pressure of every particle, in storage order.
+    pub fn pressure(&self) -> Vec<f64> {
+        self.particles
+            .rho
+            .par_iter()
+            .map(|&r| self.engine.pressure(r))
+            .collect()
+    }
+
+    /// Number of neighbours of each particle at the last evaluation.
+    pub fn neighbour_counts(&self) -> Vec<usize> {
+        let nl = &self.engine.workspace().neighbours;
+        (0..nl.len()).map(|i| nl.count(i)).collect()
+    }
+
+    /// Conserved totals and extremes at the current time (SCHEME §6, §10.6).
+    pub fn diagnostics(&self) -> Diagnostics<D> {
+        let p = &self.particles;
+        let g = self.engine.gravity().unwrap_or_else(Vector::<D>::zeros);
+        let n = p.len();
+        let mass = deterministic_sum(n, |i| p.mass(i));
+        let momentum = Vector::<D>::from_fn(|a, _| deterministic_sum(n, |i| p.mass(i) * p.v[i][a]));
+        let kinetic = deterministic_sum(n, |i| 0.5 * p.mass(i) * p.v[i].norm_squared());
+        let internal = deterministic_sum(n, |i| p.mass(i) * self.engine.specific_energy(p.rho[i]));
+        let potential = deterministic_sum(n, |i| -p.mass(i) * g.dot(&p.x[i]));
+        let (rho_min, rho_max) = p
+            .rho
+            .par_iter()
+            .fold(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |(lo, hi), &r| (lo.min(r), hi.max(r)),
+            )
+            .reduce(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            );
+        Diagnostics {
+            time: self.time,
+            step: self.step,
+            mass,
+            momentum,
+            kinetic,
+            energy: kinetic + internal + potential,
+            rho_min,
+            rho_max,
+        }
+    }
+}
+
+fn valid<const D: usize>(u: &State<D>, i: usize) -> bool {
+    let (m, w) = (u.mass[i], u.omega[i]);
+    m > 0.0
+        && m.is_finite()
+        && w > 0.0
+        && w.is_finite()
+        && (m / w).is_finite()
+        && u.momentum[i].iter().all(|c| c.is_finite())
+        && u.x[i].iter().all(|c| c.is_finite())
+}
