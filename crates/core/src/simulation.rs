@@ -256,7 +256,7 @@ impl<const D: usize> Simulation<D> {
             &*self.transport,
             &mut self.first_rates,
         );
-        let dt = self.time_step(&info, t_max);
+        let (dt, lands) = self.time_step(&info, t_max);
         let (engine, transport, domain) = (&mut self.engine, &*self.transport, &self.domain);
         self.integrator.step(
             &mut self.u,
@@ -272,17 +272,14 @@ impl<const D: usize> Simulation<D> {
             return Err(self.instability(bad, dt));
         }
         self.store_state();
-        self.time = if t_max - (self.time + dt) <= 1e-12 * t_max.abs() {
-            t_max
-        } else {
-            self.time + dt
-        };
+        self.time = if lands { t_max } else { self.time + dt };
         self.step += 1;
         self.last_dt = dt;
         Ok(StepReport { dt, info })
     }
 
-    fn time_step(&self, info: &StageInfo, t_max: f64) -> f64 {
+    /// The step size, and whether it lands exactly on `t_max`.
+    fn time_step(&self, info: &StageInfo, t_max: f64) -> (f64, bool) {
         let h = self.engine.smoothing_length();
         let mut dt = self.control.cfl * h / (info.c_max + info.w_max);
         if let Some(g) = self.engine.gravity() {
@@ -297,11 +294,11 @@ impl<const D: usize> Simulation<D> {
         let remaining = t_max - self.time;
         // Land exactly on t_max instead of leaving a sliver step behind.
         if remaining <= dt {
-            remaining
+            (remaining, true)
         } else if remaining < 2.0 * dt {
-            0.5 * remaining
+            (0.5 * remaining, false)
         } else {
-            dt
+            (dt, false)
         }
     }
 
