@@ -129,6 +129,7 @@ fn drive<const D: usize>(
     }
     let bar = progress_bar(quiet);
     let clock = Instant::now();
+    let mut last_output = 0.0;
     let mut code = ExitCode::SUCCESS;
     for &t_out in case.output_times().iter().skip(1) {
         let result = sim.advance_to(t_out, |s, report| {
@@ -150,6 +151,7 @@ fn drive<const D: usize>(
                     bar.abandon();
                     return fail(OUTPUT_FAILED, &e);
                 }
+                last_output = sim.time;
                 if !reached {
                     bar.abandon();
                     eprintln!(
