@@ -50,7 +50,13 @@ fn run_text(name: &str, text: &str, extra: &[&str]) -> (Output, PathBuf, PathBuf
     let case = dir.join("case.toml");
     std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
-    let mut args = vec!["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"];
+    let mut args = vec![
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
     args.extend_from_slice(extra);
     (sphale(&args), case, out)
 }
@@ -58,44 +64,87 @@ fn run_text(name: &str, text: &str, extra: &[&str]) -> (Output, PathBuf, PathBuf
 fn assert_refused(name: &str, text: &str, extra: &[&str], expect: &[&str]) {
     let (output, case, out) = run_text(name, text, extra);
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(2), "{name}: exit code, stderr:\n{stderr}");
-    assert!(stderr.contains(case.to_str().unwrap()), "{name}: the message must name the file:\n{stderr}");
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{name}: exit code, stderr:\n{stderr}"
+    );
+    assert!(
+        stderr.contains(case.to_str().unwrap()),
+        "{name}: the message must name the file:\n{stderr}"
+    );
     for e in expect {
         assert!(stderr.contains(e), "{name}: expected `{e}` in:\n{stderr}");
     }
     assert!(!stderr.contains("panicked"), "{name}: panicked:\n{stderr}");
-    assert!(!out.exists(), "{name}: no output may be written for bad input");
+    assert!(
+        !out.exists(),
+        "{name}: no output may be written for bad input"
+    );
 }
 
 #[test]
 fn malformed_toml_is_refused_with_its_line() {
-    assert_refused("malformed", &GOOD.replace("dx = 0.1", "dx = = 0.1"), &[], &[":8:", "invalid TOML"]);
+    assert_refused(
+        "malformed",
+        &GOOD.replace("dx = 0.1", "dx = = 0.1"),
+        &[],
+        &[":8:", "invalid TOML"],
+    );
 }
 
 #[test]
 fn unknown_key_is_refused_with_key_and_line() {
-    assert_refused("unknown", &GOOD.replace("dx = 0.1", "dx = 0.1\nh_ovr_dx = 1.3"), &[], &[":9:", "resolution.h_ovr_dx", "unknown field"]);
+    assert_refused(
+        "unknown",
+        &GOOD.replace("dx = 0.1", "dx = 0.1\nh_ovr_dx = 1.3"),
+        &[],
+        &[":9:", "resolution.h_ovr_dx", "unknown field"],
+    );
 }
 
 #[test]
 fn negative_spacing_is_refused() {
-    assert_refused("negative-dx", &GOOD.replace("dx = 0.1", "dx = -0.1"), &[], &[":8:", "resolution.dx", "positive"]);
+    assert_refused(
+        "negative-dx",
+        &GOOD.replace("dx = 0.1", "dx = -0.1"),
+        &[],
+        &[":8:", "resolution.dx", "positive"],
+    );
 }
 
 #[test]
 fn empty_domain_is_refused() {
-    assert_refused("empty-domain", &GOOD.replace("max = [1.0, 1.0]\nperiodic", "max = [1.0, 0.0]\nperiodic"), &[], &["domain.max", "empty"]);
+    assert_refused(
+        "empty-domain",
+        &GOOD.replace("max = [1.0, 1.0]\nperiodic", "max = [1.0, 0.0]\nperiodic"),
+        &[],
+        &["domain.max", "empty"],
+    );
 }
 
 #[test]
 fn particles_outside_the_domain_are_refused() {
-    let text = GOOD.replace("[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]", "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.5, 1.0]");
-    assert_refused("outside", &text, &[], &["fluid.0.max", "outside the domain"]);
+    let text = GOOD.replace(
+        "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]",
+        "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.5, 1.0]",
+    );
+    assert_refused(
+        "outside",
+        &text,
+        &[],
+        &["fluid.0.max", "outside the domain"],
+    );
 }
 
 #[test]
 fn bad_override_is_refused() {
-    assert_refused("override", GOOD, &["--set", "resolution.dx=-1"], &["resolution.dx", "--set"]);
+    assert_refused(
+        "override",
+        GOOD,
+        &["--set", "resolution.dx=-1"],
+        &["resolution.dx", "--set"],
+    );
     assert_refused("override-key", GOOD, &["--set", "time.ende=1"], &["ende"]);
 }
 
@@ -111,7 +160,11 @@ fn check_validates_without_writing() {
     let bad = sphale(&["check", case.to_str().unwrap()]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("eos.c0"));
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "check must not write files");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "check must not write files"
+    );
 }
 
 fn read_f64(group: &hdf5::Group, name: &str) -> Vec<f64> {
@@ -122,14 +175,27 @@ fn read_f64(group: &hdf5::Group, name: &str) -> Vec<f64> {
 #[test]
 fn run_writes_the_documented_layout() {
     let (output, _, out) = run_text("layout", GOOD, &["--threads", "2"]);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("particle-steps/s") && stderr.contains("mass drift"), "summary missing:\n{stderr}");
+    assert!(
+        stderr.contains("particle-steps/s") && stderr.contains("mass drift"),
+        "summary missing:\n{stderr}"
+    );
     let path = out.join("tiny.h5");
     let file = hdf5::File::open(&path).unwrap();
     let text: hdf5::types::VarLenUnicode = file.attr("case_toml").unwrap().read_scalar().unwrap();
     assert!(text.as_str().contains("name = \"tiny\""));
-    assert_eq!(file.attr("dimension").unwrap().read_scalar::<u32>().unwrap(), 2);
+    assert_eq!(
+        file.attr("dimension")
+            .unwrap()
+            .read_scalar::<u32>()
+            .unwrap(),
+        2
+    );
     assert!(file.attr("version").is_ok());
     let outputs = file.group("output").unwrap().member_names().unwrap();
     assert_eq!(outputs, ["000000", "000001", "000002"]);
@@ -140,8 +206,19 @@ fn run_writes_the_documented_layout() {
     assert_eq!(last.dataset("v").unwrap().shape(), [100, 2]);
     let ids = last.dataset("id").unwrap().read_raw::<u64>().unwrap();
     assert_eq!(ids, (0..100).collect::<Vec<u64>>(), "rows are in id order");
-    assert!(last.dataset("kind").unwrap().read_raw::<u8>().unwrap().iter().all(|&k| k == 0));
-    let (rho, omega, m) = (read_f64(&last, "rho"), read_f64(&last, "omega"), read_f64(&last, "m"));
+    assert!(
+        last.dataset("kind")
+            .unwrap()
+            .read_raw::<u8>()
+            .unwrap()
+            .iter()
+            .all(|&k| k == 0)
+    );
+    let (rho, omega, m) = (
+        read_f64(&last, "rho"),
+        read_f64(&last, "omega"),
+        read_f64(&last, "m"),
+    );
     for i in 0..100 {
         assert!((m[i] - rho[i] * omega[i]).abs() <= 1e-12 * m[i]);
     }
@@ -152,7 +229,9 @@ fn run_writes_the_documented_layout() {
     assert!((mass[2] - mass[0]).abs() <= 1e-12 * mass[0]);
     assert_eq!(diag.dataset("momentum").unwrap().shape(), [3, 2]);
     let xdmf = std::fs::read_to_string(out.join("tiny.xdmf")).unwrap();
-    assert!(xdmf.contains("tiny.h5:/output/000002/x") && xdmf.matches("<Grid Name=\"0000").count() == 3);
+    assert!(
+        xdmf.contains("tiny.h5:/output/000002/x") && xdmf.matches("<Grid Name=\"0000").count() == 3
+    );
 }
 
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.
@@ -161,15 +240,78 @@ fn unstable_run_stops_with_a_diagnosis_and_keeps_the_file() {
     // MUSCL with forward Euler at a Courant number of 1 diverges within a few steps.
     let text = GOOD
         .replace("end = 0.02", "end = 5.0")
-        .replace("output_interval = 0.01", "output_interval = 0.5\ncfl = 1.0\nintegrator = \"euler\"")
+        .replace(
+            "output_interval = 0.01",
+            "output_interval = 0.5\ncfl = 1.0\nintegrator = \"euler\"",
+        )
         .replace("density = 1010.0", "density = 1300.0");
     let (output, _, out) = run_text("unstable", &text, &[]);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(3), "{stderr}");
-    assert!(stderr.contains("went unstable at step") && stderr.contains("particle id") && stderr.contains("has mass"), "{stderr}");
+    assert!(
+        stderr.contains("went unstable at step")
+            && stderr.contains("particle id")
+            && stderr.contains("has mass"),
+        "{stderr}"
+    );
     let file = hdf5::File::open(out.join("tiny.h5")).unwrap();
     let n = file.group("output").unwrap().member_names().unwrap().len();
     assert!(n >= 1);
     let last = file.group(&format!("output/{:06}", n - 1)).unwrap();
-    assert!(read_f64(&last, "rho").iter().all(|r| r.is_finite() && *r > 0.0));
+    assert!(
+        read_f64(&last, "rho")
+            .iter()
+            .all(|r| r.is_finite() && *r > 0.0)
+    );
+}
+
+/// Ctrl-C stops the run cleanly: exit code 130, the state at that moment written as the last
+/// output, the file readable.
+#[test]
+fn interrupted_run_keeps_a_valid_file() {
+    let dir = scratch("interrupt");
+    let case = dir.join("case.toml");
+    std::fs::write(
+        &case,
+        GOOD.replace("end = 0.02", "end = 1000.0")
+            .replace("output_interval = 0.01", "output_interval = 100.0"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_sphale"))
+        .args([
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the first output exists, then interrupt.
+    let h5 = out.join("tiny.h5");
+    for _ in 0..200 {
+        if h5.exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(25));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted at t ="), "{stderr}");
+    let file = hdf5::File::open(&h5).unwrap();
+    let names = file.group("output").unwrap().member_names().unwrap();
+    assert_eq!(names.len(), 2, "the start and the interrupted state");
+    let last = file.group("output/000001").unwrap();
+    let t = last.attr("time").unwrap().read_scalar::<f64>().unwrap();
+    assert!(t > 0.0 && t < 1000.0);
+    assert_eq!(read_f64(&last, "rho").len(), 100);
 }

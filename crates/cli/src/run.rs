@@ -166,8 +166,7 @@ fn drive<const D: usize>(
                 bar.abandon();
                 eprintln!("error: {instability}");
                 eprintln!(
-                    "the output file keeps every output up to t = {:.6e}",
-                    sim.time
+                    "the output file keeps every output up to the last one, at t = {last_output:.6e}"
                 );
                 code = ExitCode::from(UNSTABLE);
                 break;

@@ -24,13 +24,19 @@ impl<const D: usize> Domain<D> {
         self.periodic.iter().any(|&p| p)
     }
 
-    /// Minimum-image form of a separation vector `d = x_i − x_j`.
+    /// Minimum-image form of a separation vector `d = x_i − x_j` between positions that lie
+    /// within half a box length of the box (true during a step, see `Simulation`).
     #[inline]
     pub fn minimum_image(&self, mut d: Vector<D>) -> Vector<D> {
         for a in 0..D {
             if self.periodic[a] {
+                // Branches instead of `round`: this runs for every candidate pair.
                 let l = self.max[a] - self.min[a];
-                d[a] -= l * (d[a] / l).round();
+                if d[a] > 0.5 * l {
+                    d[a] -= l;
+                } else if d[a] < -0.5 * l {
+                    d[a] += l;
+                }
             }
         }
         d

@@ -242,7 +242,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     fn step_inner(&mut self, t_max: f64) -> Result<StepReport, Instability> {
-        if self.step % REORDER_INTERVAL == 0 && self.step > 0 {
+        if self.step.is_multiple_of(REORDER_INTERVAL) && self.step > 0 {
             let order = self.engine.workspace().neighbours.cell_order();
             if order.len() == self.particles.len() {
                 let order = order.to_vec();
