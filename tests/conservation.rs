@@ -124,11 +124,11 @@ proptest! {
         // Known limitation, not a conservation failure: fixed (Eulerian) particles on a
         // disordered set feel the zeroth-order error p Σ_j ω_j A_ij, which the ideal gas's
         // large absolute pressure (p = ρc²/γ) turns into a drain that empties a particle
-        // within ~40 steps. Moving particles relax the set and do not suffer from it.
-        prop_assume!(!(eos == 2 && transport == 1));
+        // within ~40 steps. That pair runs on the regular lattice (random ρ and v only).
+        let jitter = if eos == 2 && transport == 1 { 0.0 } else { 0.3 };
         let scheme = format!("{}\n{}\nrenormalisation = {renormalise}", FLUX[flux], TRANSPORT[transport]);
         let mut sim = build(&case_text(EOS[eos], &scheme));
-        randomise(&mut sim, seed, 0.3, 0.01, 0.02);
+        randomise(&mut sim, seed, jitter, 0.01, 0.02);
         let (dm, dq) = drift(&mut sim, 1000);
         prop_assert!(dm <= 1e-12, "mass drift {dm:e}");
         prop_assert!(dq <= 1e-12, "momentum drift {dq:e}");
