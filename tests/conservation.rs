@@ -291,3 +291,76 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(one, run(1), "two runs with 1 thread differ");
     assert_eq!(one, run(2), "1 and 2 threads differ");
 }
+
+/// The same code path in 3D, for every kernel: conservation on a random periodic set.
+#[test]
+fn three_dimensional_runs_conserve_for_every_kernel() {
+    for kernel in ["wendland_c2", "wendland_c4", "cubic_spline"] {
+        let text = format!(
+            r#"
+dimension = 3
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+periodic = [true, true, true]
+[resolution]
+dx = {dx}
+[kernel]
+type = "{kernel}"
+[eos]
+{eos}
+[time]
+end = 1.0
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+"#,
+            dx = 1.0 / 9.0,
+            eos = EOS[0]
+        );
+        let mut sim = match Case::from_text(&text, "<test>", None, &[])
+            .unwrap()
+            .build(Some(2))
+            .unwrap()
+        {
+            AnySimulation::D3(s) => s,
+            AnySimulation::D2(_) => unreachable!("the case is 3D"),
+        };
+        let mut noise = Noise(5);
+        let domain = sim.domain;
+        let p = &mut sim.particles;
+        for i in 0..p.len() {
+            p.x[i] = domain
+                .wrap(p.x[i] + Vector::<3>::new(noise.next(), noise.next(), noise.next()) * 0.03);
+            p.rho[i] = RHO0 * (1.0 + 0.01 * noise.next());
+            p.v[i] = Vector::<3>::new(noise.next(), noise.next(), noise.next()) * 0.2;
+        }
+        let start = sim.diagnostics();
+        let scale: f64 = (0..sim.particles.len())
+            .map(|i| sim.particles.mass(i) * sim.particles.v[i].norm())
+            .sum();
+        for _ in 0..100 {
+            sim.step(f64::INFINITY)
+                .unwrap_or_else(|e| panic!("{kernel}: {e}"));
+        }
+        let end = sim.diagnostics();
+        assert!(
+            (end.mass - start.mass).abs() <= 1e-12 * start.mass,
+            "{kernel}: mass"
+        );
+        assert!(
+            (end.momentum - start.momentum).norm() <= 1e-12 * scale,
+            "{kernel}: momentum"
+        );
+        assert!(
+            end.energy < start.energy,
+            "{kernel}: the upwind flux dissipates energy"
+        );
+        let counts = sim.neighbour_counts();
+        let mean = counts.iter().sum::<usize>() as f64 / counts.len() as f64;
+        assert!(
+            mean > 50.0 && mean < 110.0,
+            "{kernel}: {mean} neighbours in 3D at h/Δx = 1.33"
+        );
+    }
+}
