@@ -277,3 +277,154 @@ impl OutputFile {
         std::fs::rename(tmp, target)
     }
 }
+
+/// One output time read back from a run file.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    /// Time.
+    pub time: f64,
+    /// Step.
+    pub step: u64,
+    /// Positions, N×d row-major.
+    pub x: Vec<f64>,
+    /// Velocities, N×d row-major.
+    pub v: Vec<f64>,
+    /// Densities.
+    pub rho: Vec<f64>,
+    /// Pressures.
+    pub p: Vec<f64>,
+    /// Volumes ω.
+    pub omega: Vec<f64>,
+    /// Masses ωρ.
+    pub m: Vec<f64>,
+    /// Particle ids.
+    pub id: Vec<u64>,
+    /// Particle kinds.
+    pub kind: Vec<u8>,
+}
+
+/// A run file opened for reading (files written by [`OutputFile`], from the CLI or Python).
+pub struct RunFile {
+    file: hdf5::File,
+    path: PathBuf,
+    /// The resolved case text.
+    pub case_toml: String,
+    /// The case name.
+    pub case_name: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Output group names with their times and steps, in order.
+    pub frames: Vec<(String, f64, u64)>,
+}
+
+impl RunFile {
+    /// Opens `path` and reads its index.
+    pub fn open(path: &Path) -> Result<Self, OutputError> {
+        let err = |e: hdf5::Error| OutputError {
+            path: path.display().to_string(),
+            message: format!("not a sphale run file: {e}"),
+        };
+        let file = hdf5::File::open(path).map_err(err)?;
+        let text = |name: &str| -> Result<String, OutputError> {
+            let v: VarLenUnicode = file.attr(name).map_err(err)?.read_scalar().map_err(err)?;
+            Ok(v.as_str().to_string())
+        };
+        let case_toml = text("case_toml")?;
+        let case_name = text("case_name")?;
+        let dimension = file
+            .attr("dimension")
+            .map_err(err)?
+            .read_scalar::<u32>()
+            .map_err(err)? as usize;
+        let output = file.group("output").map_err(err)?;
+        let mut frames = Vec::new();
+        for name in output.member_names().map_err(err)? {
+            let g = output.group(&name).map_err(err)?;
+            let time = g
+                .attr("time")
+                .map_err(err)?
+                .read_scalar::<f64>()
+                .map_err(err)?;
+            let step = g
+                .attr("step")
+                .map_err(err)?
+                .read_scalar::<u64>()
+                .map_err(err)?;
+            frames.push((name, time, step));
+        }
+        Ok(Self {
+            file,
+            path: path.to_path_buf(),
+            case_toml,
+            case_name,
+            dimension,
+            frames,
+        })
+    }
+
+    fn error(&self, e: hdf5::Error) -> OutputError {
+        OutputError {
+            path: self.path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// Reads output `k` (0-based).
+    pub fn frame(&self, k: usize) -> Result<Frame, OutputError> {
+        let (name, time, step) = self.frames.get(k).cloned().ok_or_else(|| OutputError {
+            path: self.path.display().to_string(),
+            message: format!(
+                "output {k} does not exist; the file has {}",
+                self.frames.len()
+            ),
+        })?;
+        let g = self
+            .file
+            .group(&format!("output/{name}"))
+            .map_err(|e| self.error(e))?;
+        let f64s = |n: &str| {
+            g.dataset(n)
+                .and_then(|d| d.read_raw::<f64>())
+                .map_err(|e| self.error(e))
+        };
+        Ok(Frame {
+            time,
+            step,
+            x: f64s("x")?,
+            v: f64s("v")?,
+            rho: f64s("rho")?,
+            p: f64s("p")?,
+            omega: f64s("omega")?,
+            m: f64s("m")?,
+            id: g
+                .dataset("id")
+                .and_then(|d| d.read_raw::<u64>())
+                .map_err(|e| self.error(e))?,
+            kind: g
+                .dataset("kind")
+                .and_then(|d| d.read_raw::<u8>())
+                .map_err(|e| self.error(e))?,
+        })
+    }
+
+    /// The diagnostics table: (column name, values row-major, columns per row).
+    pub fn diagnostics(&self) -> Result<Vec<(String, Vec<f64>, usize)>, OutputError> {
+        let g = self.file.group("diagnostics").map_err(|e| self.error(e))?;
+        let mut out = Vec::new();
+        for name in g.member_names().map_err(|e| self.error(e))? {
+            let ds = g.dataset(&name).map_err(|e| self.error(e))?;
+            let shape = ds.shape();
+            let values = if name == "step" {
+                ds.read_raw::<u64>()
+                    .map_err(|e| self.error(e))?
+                    .into_iter()
+                    .map(|s| s as f64)
+                    .collect()
+            } else {
+                ds.read_raw::<f64>().map_err(|e| self.error(e))?
+            };
+            out.push((name, values, shape.get(1).copied().unwrap_or(1)));
+        }
+        Ok(out)
+    }
+}

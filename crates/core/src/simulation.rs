@@ -33,6 +33,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     fn smoothing_length(&self) -> f64;
     /// Gravity, if the case has it.
     fn gravity(&self) -> Option<Vector<D>>;
+    /// Kernel value W(r, h).
+    fn kernel_value(&self, r: f64) -> f64;
 }
 
 struct SchemeEngine<K: Kernel, E, F, A, const D: usize> {
@@ -71,6 +73,9 @@ where
     }
     fn gravity(&self) -> Option<Vector<D>> {
         self.scheme.body.gravity
+    }
+    fn kernel_value(&self, r: f64) -> f64 {
+        self.scheme.kernel.value(r)
     }
 }
 
@@ -374,6 +379,30 @@ impl<const D: usize> Simulation<D> {
             .rho
             .par_iter()
             .map(|&r| self.engine.pressure(r))
+            .collect()
+    }
+
+    /// Pressure at `points` by Shepard interpolation, p(x) = Σ_j ω_j p_j W(x − x_j) / Σ_j ω_j W(x − x_j)
+    /// (exact for constant fields, no particle-scale smoothing beyond the kernel); NaN where no
+    /// particle lies within the kernel support (e.g. a probe in the air).
+    pub fn probe_pressure(&self, points: &[Vector<D>]) -> Vec<f64> {
+        let p = &self.particles;
+        let pressure = self.pressure();
+        let support = 2.0 * self.engine.smoothing_length();
+        points
+            .par_iter()
+            .map(|x| {
+                let (mut num, mut den) = (0.0, 0.0);
+                for ((xj, wj), pj) in p.x.iter().zip(&p.omega).zip(&pressure) {
+                    let r = self.domain.minimum_image(x - xj).norm();
+                    if r < support {
+                        let w = wj * self.engine.kernel_value(r);
+                        num += w * pj;
+                        den += w;
+                    }
+                }
+                if den > 0.0 { num / den } else { f64::NAN }
+            })
             .collect()
     }
 

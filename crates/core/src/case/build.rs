@@ -6,7 +6,7 @@ use super::spec::{
     EosSpec, FluidSpec, IntegratorKind, KernelKind, LimiterKind, ProfileSpec, ReconstructionKind,
     TransportKind,
 };
-use super::{Case, CaseError, locate};
+use super::{Case, CaseError, ParticleInput, locate};
 use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
 use crate::flux::{FirstOrder, HllcFlux, Minmod, NumericalFlux, VanLeer};
 use crate::integrate::Integrator;
@@ -215,7 +215,52 @@ fn fill<const D: usize, E: EquationOfState>(
             particles.push(x, v, rho, omega, ParticleKind::Fluid);
         }
     }
+    if let Some(input) = &case.particles {
+        add_given(case, eos, input, &mut particles)?;
+    }
+    if particles.is_empty() {
+        return Err(CaseError {
+            file: case.source.clone(),
+            line: None,
+            key: Some("fluid".to_string()),
+            message: "the case has no particles; add a [[fluid]] block (or give particle arrays)"
+                .to_string(),
+        });
+    }
     Ok(particles)
+}
+
+/// Appends caller-given particles (already checked by `Case::with_particles`).
+fn add_given<const D: usize, E: EquationOfState>(
+    case: &Case,
+    eos: &E,
+    input: &ParticleInput,
+    particles: &mut Particles<D>,
+) -> Result<(), CaseError> {
+    let omega0 = case.spec.resolution.dx.powi(D as i32);
+    for (i, x) in input.positions.chunks_exact(D).enumerate() {
+        let v = input
+            .velocity
+            .as_ref()
+            .map(|v| vector::<D>(&v[i * D..(i + 1) * D]))
+            .unwrap_or_else(Vector::<D>::zeros);
+        let rho = match (&input.density, &input.pressure) {
+            (Some(r), _) => r[i],
+            (None, Some(p)) => eos.density(p[i]).ok_or_else(|| CaseError {
+                file: case.source.clone(),
+                line: None,
+                key: Some("pressure".to_string()),
+                message: format!(
+                    "entry {i}: the pressure {} has no density under the EOS",
+                    p[i]
+                ),
+            })?,
+            (None, None) => eos.reference_density(),
+        };
+        let omega = input.volume.as_ref().map_or(omega0, |w| w[i]);
+        particles.push(vector(x), v, rho, omega, ParticleKind::Fluid);
+    }
+    Ok(())
 }
 
 fn initial_fields<const D: usize, E: EquationOfState>(

@@ -52,6 +52,24 @@ pub struct Case {
     pub text: String,
     /// Case name: `name` from the file, else the file stem.
     pub name: String,
+    /// Particles given by the caller (e.g. numpy arrays), added to the `[[fluid]]` blocks.
+    pub particles: Option<ParticleInput>,
+}
+
+/// Particles brought by the caller instead of (or besides) lattice blocks, flattened row-major
+/// (`positions[i * d + a]`). Absent fields take the defaults of a `[[fluid]]` block.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParticleInput {
+    /// Positions, N×d.
+    pub positions: Vec<f64>,
+    /// Velocities, N×d (default 0).
+    pub velocity: Option<Vec<f64>>,
+    /// Densities, N (default ρ0, or from `pressure`).
+    pub density: Option<Vec<f64>>,
+    /// Pressures, N (alternative to `density`).
+    pub pressure: Option<Vec<f64>>,
+    /// Volumes ω, N (default Δx^d).
+    pub volume: Option<Vec<f64>>,
 }
 
 impl Case {
@@ -128,6 +146,7 @@ impl Case {
             source: source.to_string(),
             text: resolved,
             name,
+            particles: None,
         };
         validate::validate(&case, text, overrides)?;
         Ok(case)
@@ -138,22 +157,38 @@ impl Case {
         build::build(self, threads)
     }
 
+    /// Adds caller-given particles; checks shapes, values and that they lie in the domain.
+    pub fn with_particles(mut self, input: ParticleInput) -> Result<Self, CaseError> {
+        validate::particles(&self, &input)?;
+        self.particles = Some(input);
+        Ok(self)
+    }
+
     /// Output times: 0, every `output_interval`, and the end time.
     pub fn output_times(&self) -> Vec<f64> {
         let t = &self.spec.time;
         let mut times = vec![0.0];
-        if let Some(dt) = t.output_interval {
-            let n = (t.end / dt - 1e-9).floor() as usize;
-            times.extend((1..=n).map(|k| k as f64 * dt));
-        }
-        if times
-            .last()
-            .is_none_or(|&l| (t.end - l).abs() > 1e-12 * t.end)
-        {
-            times.push(t.end);
-        }
+        times.extend(schedule(0.0, t.end, t.output_interval));
         times
     }
+}
+
+/// Times after `start` at which to stop: every `every` (multiples of it counted from `start`)
+/// and finally `end`, without a sliver interval before `end`.
+pub fn schedule(start: f64, end: f64, every: Option<f64>) -> Vec<f64> {
+    let mut times = Vec::new();
+    if let Some(dt) = every {
+        let n = ((end - start) / dt - 1e-9).floor().max(0.0) as usize;
+        times.extend((1..=n).map(|k| start + k as f64 * dt));
+    }
+    if end > start
+        && times
+            .last()
+            .is_none_or(|&l| (end - l).abs() > 1e-12 * end.abs())
+    {
+        times.push(end);
+    }
+    times
 }
 
 fn schema_message(raw: &str) -> String {

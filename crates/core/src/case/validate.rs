@@ -188,12 +188,6 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
     }
-    if s.fluid.is_empty() {
-        return Err(c.fail(
-            "fluid",
-            "the case has no [[fluid]] block, so no particles; add one".to_string(),
-        ));
-    }
     let mut total = 0usize;
     for (b, f) in s.fluid.iter().enumerate() {
         total = total.saturating_add(check_block(&c, b, f)?);
@@ -323,6 +317,95 @@ fn check_fields(
     }
     if let Some(v) = velocity {
         c.vector(&format!("{prefix}velocity"), v)?;
+    }
+    Ok(())
+}
+
+/// Checks caller-given particles against the case (dimension, lengths, values, domain).
+pub fn particles(case: &Case, input: &super::ParticleInput) -> Result<(), CaseError> {
+    let d = case.spec.dimension;
+    let fail = |key: &str, message: String| CaseError {
+        file: case.source.clone(),
+        line: None,
+        key: Some(key.to_string()),
+        message,
+    };
+    let len = input.positions.len();
+    if len == 0 || !len.is_multiple_of(d) {
+        return Err(fail(
+            "positions",
+            format!("needs shape (N, {d}) with N ≥ 1; got {len} numbers"),
+        ));
+    }
+    let n = len / d;
+    if n > MAX_PARTICLES {
+        return Err(fail(
+            "positions",
+            format!("{n} particles exceed the limit of {MAX_PARTICLES}"),
+        ));
+    }
+    let check = |key: &str,
+                 values: &Option<Vec<f64>>,
+                 per: usize,
+                 positive: bool|
+     -> Result<(), CaseError> {
+        if let Some(v) = values {
+            if v.len() != n * per {
+                let shape = if per == 1 {
+                    format!("({n},)")
+                } else {
+                    format!("({n}, {per})")
+                };
+                return Err(fail(
+                    key,
+                    format!(
+                        "needs shape {shape} to match positions; got {} numbers",
+                        v.len()
+                    ),
+                ));
+            }
+            if let Some((i, x)) = v
+                .iter()
+                .enumerate()
+                .find(|(_, x)| !x.is_finite() || (positive && **x <= 0.0))
+            {
+                let what = if positive {
+                    "a positive finite number"
+                } else {
+                    "a finite number"
+                };
+                return Err(fail(
+                    key,
+                    format!("entry {} is {x}; each must be {what}", i / per),
+                ));
+            }
+        }
+        Ok(())
+    };
+    check("positions", &Some(input.positions.clone()), d, false)?;
+    check("velocity", &input.velocity, d, false)?;
+    check("density", &input.density, 1, true)?;
+    check("pressure", &input.pressure, 1, false)?;
+    check("volume", &input.volume, 1, true)?;
+    if input.density.is_some() && input.pressure.is_some() {
+        return Err(fail(
+            "pressure",
+            "give either density or pressure, not both".to_string(),
+        ));
+    }
+    let dom = &case.spec.domain;
+    for (i, x) in input.positions.chunks_exact(d).enumerate() {
+        for a in 0..d {
+            if x[a] < dom.min[a] || x[a] > dom.max[a] {
+                return Err(fail(
+                    "positions",
+                    format!(
+                        "particle {i} at {x:?} lies outside the domain [{:?}, {:?}]; move it or enlarge [domain]",
+                        dom.min, dom.max
+                    ),
+                ));
+            }
+        }
     }
     Ok(())
 }

@@ -1,0 +1,248 @@
+"""The Python API over the sphale engine: cases, arrays, stepping, output, errors."""
+
+import gc
+import os
+import signal
+import subprocess
+import threading
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sphale
+
+ROOT = Path(__file__).resolve().parents[2]
+SHOCK_TUBE = ROOT / "cases" / "shock_tube.toml"
+# A coarse shock tube: 4 × 0.12 at Δx = 0.01, 4800 particles.
+COARSE = {
+    "resolution.dx": 0.01,
+    "domain.max": [2.0, 0.12],
+    "fluid.0.max": [2.0, 0.12],
+    "fluid.0.region.0.max": [0.0, 0.12],
+}
+
+BOX = {
+    "name": "box",
+    "dimension": 2,
+    "domain": {"min": [0.0, 0.0], "max": [1.0, 1.0], "periodic": [True, True]},
+    "resolution": {"dx": 0.1},
+    "eos": {"type": "tait", "rho0": 1000.0, "c0": 10.0},
+    "time": {"end": 0.05, "output_interval": 0.01},
+    "fluid": [{"min": [0.0, 0.0], "max": [1.0, 1.0]}],
+}
+
+
+def sphale_binary() -> Path:
+    path = Path(os.environ.get("SPHALE_BIN", ROOT / "target" / "release" / "sphale"))
+    assert path.exists(), f"{path} not found: build it with `cargo build --release` (scripts/test.sh does)"
+    return path
+
+
+def test_from_toml_applies_overrides():
+    case = sphale.Case.from_toml(SHOCK_TUBE, overrides=COARSE)
+    assert case.name == "shock_tube" and case.dimension == 2
+    assert len(sphale.Simulation(case)) == 400 * 12
+    assert "0.01" in case.to_toml()
+    assert case.output_times[0] == 0.0 and case.output_times[-1] == case.end_time
+
+
+def test_from_dict_round_trips_through_toml():
+    case = sphale.Case.from_dict(BOX)
+    again = sphale.Case.from_dict(tomllib.loads(case.to_toml()))
+    assert again.to_toml() == case.to_toml()
+    assert len(sphale.Simulation(again)) == 100
+
+
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ({"resolution.dx": -0.1}, "resolution.dx"),
+        ({"resolution.spacing": 2}, "spacing"),
+        ({"domain.max": [1.0, 0.0]}, "domain.max"),
+        ({"fluid.0.max": [2.0, 1.0]}, "outside the domain"),
+    ],
+)
+def test_bad_input_raises_case_error_with_the_cli_message(change, key):
+    with pytest.raises(sphale.CaseError) as err:
+        sphale.Case.from_dict(BOX, overrides=change)
+    assert isinstance(err.value, ValueError)
+    assert key in str(err.value)
+
+
+def test_bad_file_and_toml_name_the_file(tmp_path):
+    with pytest.raises(sphale.CaseError, match="cannot read the case file"):
+        sphale.Case.from_toml(tmp_path / "missing.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("dimension = = 2\n")
+    with pytest.raises(sphale.CaseError, match=r"bad\.toml:1: invalid TOML"):
+        sphale.Case.from_toml(bad)
+
+
+def test_cli_and_python_messages_agree(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SHOCK_TUBE.read_text().replace("dx = 0.0025", "dx = -1.0"))
+    cli = subprocess.run([sphale_binary(), "check", bad], capture_output=True, text=True)
+    with pytest.raises(sphale.CaseError) as err:
+        sphale.Case.from_toml(bad)
+    assert cli.returncode == 2
+    assert str(err.value) in cli.stderr
+
+
+def random_particles(n_side=10, seed=1):
+    rng = np.random.default_rng(seed)
+    dx = 1.0 / n_side
+    grid = (np.stack(np.meshgrid(np.arange(n_side), np.arange(n_side), indexing="ij"), -1).reshape(-1, 2) + 0.5) * dx
+    positions = np.mod(grid + rng.uniform(-0.3, 0.3, grid.shape) * dx, 1.0)
+    velocity = rng.uniform(-0.2, 0.2, grid.shape)
+    density = 1000.0 * (1.0 + 0.01 * rng.uniform(-1, 1, len(grid)))
+    return positions, velocity, density
+
+
+def test_particles_from_arrays_conserve_mass_and_momentum():
+    box = dict(BOX, fluid=[])
+    positions, velocity, density = random_particles()
+    case = sphale.Case.from_dict(box).with_particles(positions, velocity=velocity, density=density)
+    sim = sphale.Simulation(case, threads=2)
+    assert np.array_equal(sim.positions, positions)
+    assert np.array_equal(sim.density, density)
+    assert np.allclose(sim.volume, 0.01)
+    start = sim.diagnostics()
+    scale = np.sum(sim.mass * np.linalg.norm(sim.velocity, axis=1))
+    sim.step(300)
+    end = sim.diagnostics()
+    assert sim.steps == 300 and sim.time > 0 and sim.dt > 0
+    assert abs(end["mass"] - start["mass"]) <= 1e-12 * start["mass"]
+    assert np.linalg.norm(end["momentum"] - start["momentum"]) <= 1e-12 * scale
+    assert abs(np.sum(sim.mass) - end["mass"]) <= 1e-12 * end["mass"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"positions": np.zeros((5, 3))}, "positions"),
+        ({"positions": np.full((2, 2), 0.5), "density": np.ones(3)}, "density"),
+        ({"positions": np.array([[0.5, 1.5]])}, "outside the domain"),
+        ({"positions": np.full((1, 2), 0.5), "density": [-1.0]}, "positive"),
+    ],
+)
+def test_bad_arrays_raise_case_error(kwargs, message):
+    with pytest.raises(sphale.CaseError, match=message):
+        sphale.Case.from_dict(BOX).with_particles(**kwargs)
+
+
+def test_arrays_have_shapes_dtypes_and_are_copies():
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    n = len(sim)
+    assert sim.positions.shape == (n, 2) and sim.positions.dtype == np.float64
+    assert sim.velocity.shape == (n, 2)
+    for field in ("density", "pressure", "volume", "mass"):
+        arr = getattr(sim, field)
+        assert arr.shape == (n,) and arr.dtype == np.float64, field
+    assert sim.ids.dtype == np.uint64 and np.array_equal(sim.ids, np.arange(n))
+    assert sim.kind.dtype == np.uint8 and not sim.kind.any()
+    rho = sim.density
+    rho[:] = -1.0
+    assert (sim.density > 0).all(), "writing into a returned array must not touch the simulation"
+    x = sim.positions
+    del sim
+    gc.collect()
+    assert np.isfinite(x).all() and x.shape == (n, 2)
+
+
+def test_steering_setters():
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    v = np.zeros((len(sim), 2))
+    v[:, 0] = 0.5
+    sim.velocity = v
+    assert np.array_equal(sim.velocity, v)
+    with pytest.raises(ValueError, match="velocity"):
+        sim.velocity = np.zeros((3, 2))
+    with pytest.raises(ValueError, match="density"):
+        sim.density = -np.ones(len(sim))
+
+
+def test_run_calls_back_and_stops_when_asked():
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    seen = []
+    assert sim.run(until=0.03, every=0.01, callback=lambda s: seen.append(s.time))
+    assert np.allclose(seen, [0.01, 0.02, 0.03], rtol=0, atol=1e-15)
+    sim2 = sphale.Simulation(sphale.Case.from_dict(BOX))
+    assert not sim2.run(every=0.01, callback=lambda s: False)
+    assert sim2.time == pytest.approx(0.01)
+
+
+def test_same_numbers_as_the_cli(tmp_path):
+    overrides = [f"--set={k}={v}" for k, v in COARSE.items()]
+    cli_out = tmp_path / "cli"
+    subprocess.run(
+        [sphale_binary(), "run", SHOCK_TUBE, "--out", cli_out, "--threads", "1", "--quiet", "--set=time.end=0.01", "--set=time.output_interval=0.005", *[o.replace(" ", "") for o in overrides]],
+        check=True,
+        capture_output=True,
+    )
+    case = sphale.Case.from_toml(SHOCK_TUBE, overrides={**COARSE, "time.end": 0.01, "time.output_interval": 0.005})
+    sim = sphale.Simulation(case, threads=1)
+    path = tmp_path / "py.h5"
+    sim.write(path)
+    sim.run(callback=lambda s: s.write(path))
+    cli, py = sphale.read(cli_out / "shock_tube.h5"), sphale.read(path)
+    assert len(cli) == len(py) == 3
+    assert np.array_equal(cli.times, py.times) and np.array_equal(cli.steps, py.steps)
+    for field in ("x", "v", "rho", "omega", "p", "m", "id"):
+        assert np.array_equal(cli[-1][field], py[-1][field]), field
+    assert cli.case_toml == py.case_toml
+
+
+def test_read_gives_fields_case_and_diagnostics(tmp_path):
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    path = tmp_path / "run.h5"
+    sim.write(path)
+    sim.run(callback=lambda s: s.write(path))
+    res = sphale.read(path)
+    assert len(res) == 6 and res.case.name == "box"
+    last = res[-1]
+    assert last["x"].shape == (100, 2) and last["time"] == pytest.approx(0.05)
+    assert np.array_equal(last["rho"], sim.density)
+    diag = res.diagnostics()
+    assert diag["momentum"].shape == (6, 2) and len(diag["mass"]) == 6
+    with pytest.raises(IndexError):
+        res[6]
+    with pytest.raises(OSError, match="not a sphale run file"):
+        sphale.read(tmp_path / "nothing.h5")
+
+
+def test_probe_interpolates_pressure():
+    case = sphale.Case.from_dict(BOX, overrides={"fluid.0.density": 1005.0})
+    sim = sphale.Simulation(case)
+    p = sim.probe([[0.5, 0.5], [0.2, 0.7]])
+    assert np.allclose(p, sim.pressure[0], rtol=1e-12)
+    open_box = dict(BOX, domain={"min": [0.0, 0.0], "max": [3.0, 3.0]})
+    far = sphale.Simulation(sphale.Case.from_dict(open_box)).probe([[2.9, 2.9]])
+    assert np.isnan(far[0])
+
+
+def test_instability_raises_and_keeps_the_last_good_state():
+    # MUSCL with forward Euler at a Courant number of 1 diverges within a few steps.
+    jump = dict(BOX, fluid=[{"min": [0.0, 0.0], "max": [1.0, 1.0], "region": [{"min": [0.0, 0.0], "max": [0.5, 1.0], "density": 1300.0}]}])
+    case = sphale.Case.from_dict(jump, overrides={"time.end": 5.0, "time.output_interval": 0.5, "time.cfl": 1.0, "time.integrator": "euler"})
+    sim = sphale.Simulation(case)
+    with pytest.raises(sphale.InstabilityError, match="went unstable at step"):
+        sim.run()
+    assert np.isfinite(sim.density).all() and (sim.density > 0).all()
+    assert 0 < sim.time < 5.0
+
+
+def test_ctrl_c_interrupts_a_long_run_cleanly():
+    case = sphale.Case.from_toml(SHOCK_TUBE, overrides={**COARSE, "time.end": 100.0})
+    sim = sphale.Simulation(case)
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    timer.join()
+    t = sim.time
+    assert 0 < t < 100.0
+    assert np.isfinite(sim.positions).all() and (sim.density > 0).all()
+    sim.step(2)
+    assert sim.time > t, "the simulation goes on after the interrupt"
