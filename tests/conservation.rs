@@ -11,7 +11,7 @@ use sphale_core::integrate::Integrator;
 use sphale_core::kernel::{SmoothingKernel, WendlandC2};
 use sphale_core::renormalisation::{OneSided, PairGradient, Symmetric};
 use sphale_core::scheme::{BodyForce, FluidScheme};
-use sphale_core::simulation::{Simulation, TimeStepControl, engine};
+use sphale_core::simulation::{Simulation, StepRule, TimeStepControl, engine};
 use sphale_core::transport::{Lagrangian, TransportInput, TransportVelocity};
 
 const N: usize = 12;
@@ -102,10 +102,13 @@ const EOS: [&str; 3] = [
     "type = \"linear\"\nrho0 = 1000.0\nc0 = 10.0\np0 = 500.0",
     "type = \"ideal_gas\"\nrho0 = 1000.0\np0 = 71428.57",
 ];
-const FLUX: [&str; 3] = [
+const FLUX: [&str; 6] = [
     "reconstruction = \"first_order\"",
     "reconstruction = \"muscl\"\nlimiter = \"minmod\"",
     "reconstruction = \"muscl\"\nlimiter = \"van_leer\"",
+    "flux = \"gamma\"\ntransported = \"upwind\"",
+    "flux = \"gamma\"\ntransported = \"upwind_muscl\"\ngamma_variant = \"particle\"",
+    "flux = \"gamma\"\ntransported = \"centred\"\ngamma = 0.9\nalpha = 1.0",
 ];
 const TRANSPORT: [&str; 3] = [
     "transport = \"lagrangian\"",
@@ -114,12 +117,12 @@ const TRANSPORT: [&str; 3] = [
 ];
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 27, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 
     /// Σωρ and Σωρv are conserved to round-off over 1000 steps for every flux, transport
     /// velocity and EOS, renormalised or not.
     #[test]
-    fn mass_and_momentum_are_conserved(eos in 0usize..3, flux in 0usize..3, transport in 0usize..3,
+    fn mass_and_momentum_are_conserved(eos in 0usize..3, flux in 0usize..6, transport in 0usize..3,
                                        renormalise: bool, seed: u64) {
         // Known limitation, not a conservation failure: fixed (Eulerian) particles on a
         // disordered set feel the zeroth-order error p Σ_j ω_j A_ij, which the ideal gas's
@@ -153,6 +156,7 @@ fn with_pair_gradient<A: PairGradient<2>>(seed: u64) -> Simulation<2> {
         Box::new(Lagrangian),
         Integrator::SspRk2,
         TimeStepControl {
+            rule: StepRule::Courant,
             cfl: 0.2,
             max_dt: None,
         },
@@ -196,31 +200,17 @@ fn free_stream_is_preserved_for_any_transport() {
     let random: Vec<Vector<2>> = (0..N * N)
         .map(|_| Vector::<2>::new(noise.next(), noise.next()) * 0.5)
         .collect();
-    for transport in 0..4 {
+    for (transport, flux) in (0..4).flat_map(|t| [(t, 2), (t, 3), (t, 4)]) {
         let mut sim = build(&case_text(
             EOS[0],
-            &format!("{}\n{}", FLUX[2], TRANSPORT[transport % 3]),
+            &format!("{}\n{}", FLUX[flux], TRANSPORT[transport % 3]),
         ));
         randomise(&mut sim, 11, 0.3, 0.0, 0.0);
         let u = Vector::<2>::new(0.7, -0.4);
         sim.particles.v.iter_mut().for_each(|v| *v = u);
-        let mut sim = if transport == 3 {
-            Simulation::new(
-                sim.particles.clone(),
-                sim.domain,
-                build_engine(&sim),
-                Box::new(RandomTransport(random.clone())),
-                Integrator::SspRk2,
-                TimeStepControl {
-                    cfl: 0.2,
-                    max_dt: None,
-                },
-                Some(1),
-            )
-            .unwrap()
-        } else {
-            sim
-        };
+        if transport == 3 {
+            sim = sim.with_transport(Box::new(RandomTransport(random.clone())));
+        }
         for _ in 0..100 {
             sim.step(f64::INFINITY).unwrap();
         }
@@ -235,7 +225,10 @@ fn free_stream_is_preserved_for_any_transport() {
             rho_err <= 1e-12,
             "transport {transport}: ρ error {rho_err:e}"
         );
-        assert!(v_err <= 1e-12, "transport {transport}: v error {v_err:e}");
+        assert!(
+            v_err <= 1e-12,
+            "transport {transport}, flux {flux}: v error {v_err:e}"
+        );
         if transport == 1 || transport == 3 {
             let moved: f64 = p
                 .omega
@@ -249,17 +242,6 @@ fn free_stream_is_preserved_for_any_transport() {
             );
         }
     }
-}
-
-fn build_engine(sim: &Simulation<2>) -> Box<dyn sphale_core::simulation::Engine<2>> {
-    let scheme = FluidScheme::<WendlandC2, Tait, HllcFlux<VanLeer>, Symmetric<2>, 2>::new(
-        SmoothingKernel::new(sim.smoothing_length()),
-        Tait::new(RHO0, C0, 7.0, 0.0),
-        HllcFlux::new(0.75),
-        0.4,
-        BodyForce::default(),
-    );
-    engine(scheme)
 }
 
 /// Same bits for a fixed thread count, and for 1 and 2 threads (pair fluxes are computed once

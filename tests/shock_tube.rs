@@ -73,6 +73,27 @@ fn muscl_hllc_converges_on_coarse_grids() {
     }
 }
 
+/// γ-SPH-ALE (SCHEME §4, §12) on the shock tube: stable, positive, converging; CASES §1
+/// expects more ringing than MUSCL-HLLC behind the shock (§11.16).
+#[test]
+fn gamma_sph_ale_is_stable_and_converges_on_coarse_grids() {
+    let g = ["scheme.flux=gamma"];
+    let e100 = l1_error(0.01, &g);
+    let e200 = l1_error(0.005, &g);
+    println!(
+        "γ-SPH-ALE lagrangian: E(1/100) = {:.3}%, E(1/200) = {:.3}%, order {:.2}",
+        e100 * 100.0,
+        e200 * 100.0,
+        order(e100, e200)
+    );
+    assert!(
+        e200 < e100 && order(e100, e200) >= 0.6,
+        "order {:.2}",
+        order(e100, e200)
+    );
+    assert!(e200 < 0.02, "E(1/200) = {:.3}%", e200 * 100.0);
+}
+
 /// Full convergence study of CASES §1 (run with `--ignored`): prints the table and asserts
 /// the goals E ≤ 0.5 % at Δx = 1/400 and order ≥ 0.6.
 #[test]
@@ -97,6 +118,34 @@ fn muscl_hllc_convergence_table() {
         }
         assert!(
             errors[2] <= 0.005,
+            "{transport}: E(1/400) = {:.3}%",
+            errors[2] * 100.0
+        );
+    }
+}
+
+/// CASES §1 for γ-SPH-ALE (run with `--ignored`): goal E ≤ 1 % at Δx = 1/400.
+#[test]
+#[ignore = "validation run: several minutes"]
+fn gamma_sph_ale_convergence_table() {
+    for transport in ["lagrangian", "eulerian"] {
+        let t = format!("scheme.transport={transport}");
+        let errors: Vec<f64> = [100.0, 200.0, 400.0, 800.0]
+            .iter()
+            .map(|n| l1_error(1.0 / n, &["scheme.flux=gamma", &t]))
+            .collect();
+        println!(
+            "γ-SPH-ALE {transport}: E = {:?} %",
+            errors
+                .iter()
+                .map(|e| (e * 1e5).round() / 1e3)
+                .collect::<Vec<_>>()
+        );
+        for w in errors.windows(2) {
+            println!("  order {:.2}", order(w[0], w[1]));
+        }
+        assert!(
+            errors[2] <= 0.01,
             "{transport}: E(1/400) = {:.3}%",
             errors[2] * 100.0
         );

@@ -24,6 +24,14 @@ pub struct Fields<const D: usize> {
     pub grad_rho: Vec<Vector<D>>,
     /// Renormalised velocity gradient, `grad_v[i][(a, b)]` = ∂v_a/∂x_b (MUSCL only).
     pub grad_v: Vec<Matrix<D>>,
+    /// Total potential Ψ = Φ(ρ) − g·x (γ-SPH-ALE only).
+    pub psi: Vec<f64>,
+    /// Stabilised pressure π (γ-SPH-ALE only).
+    pub pi: Vec<f64>,
+    /// Particle-level stabilising velocity δv (γ-SPH-ALE V1 only).
+    pub dv: Vec<Vector<D>>,
+    /// The step size of the stage being evaluated (known before the fluxes, SCHEME §11.15).
+    pub dt: f64,
 }
 
 impl<const D: usize> Fields<D> {

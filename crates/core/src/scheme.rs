@@ -19,6 +19,11 @@ use std::marker::PhantomData;
 /// Per-stage extremes that set the time step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StageInfo {
+    /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| (SCHEME §2.6, §4.5); 0 when the
+    /// stage computed no moment matrices.
+    pub c_geom: f64,
+    /// Positivity limit Δt_ρ = min_i m_i / (mass outflow rate of i) of this stage (§4.5).
+    pub dt_rho: f64,
     /// Largest sound speed max_i c_i (SCHEME §12 F11).
     pub c_max: f64,
     /// Largest relative speed max_i |v_i − v0_i|.
@@ -89,7 +94,9 @@ where
         }
     }
 
-    /// Evaluates L(state) into `rates`.
+    /// Evaluates L(state) into `rates`. `dt_rule` picks the step size from the stage's
+    /// extremes before the fluxes are computed (the γ terms need it, SCHEME §11.15); the chosen
+    /// Δt is returned with them.
     pub fn evaluate(
         &self,
         state: &State<D>,
@@ -97,15 +104,18 @@ where
         transport: &dyn TransportVelocity<D>,
         ws: &mut Workspace<D>,
         rates: &mut Rates<D>,
-    ) -> StageInfo {
+        dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
+    ) -> (StageInfo, f64) {
         let n = state.len();
         ws.neighbours.build(&state.x, domain, self.kernel.support());
         self.kernel_values(ws);
         ws.fields.resize(n, F::NEEDS_GRADIENTS);
         self.equation_of_state(state, &mut ws.fields);
-        if A::RENORMALISED || F::NEEDS_GRADIENTS {
-            self.renormalisation(state, ws);
-        }
+        let c_geom = if A::RENORMALISED || F::NEEDS_GRADIENTS {
+            self.renormalisation(state, ws)
+        } else {
+            0.0
+        };
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
             &TransportInput {
@@ -120,8 +130,6 @@ where
         if F::NEEDS_GRADIENTS {
             Self::slopes(state, ws);
         }
-        self.pair_fluxes(state, ws);
-        self.gather(state, ws, rates);
         let f = &ws.fields;
         let (c_max, w_max, v_max) = (0..n)
             .into_par_iter()
@@ -130,11 +138,20 @@ where
                 || (0.0, 0.0, 0.0),
                 |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2)),
             );
-        StageInfo {
+        let mut info = StageInfo {
+            c_geom,
+            dt_rho: f64::INFINITY,
             c_max,
             w_max,
             v_max,
-        }
+        };
+        let dt = dt_rule(&info);
+        ws.fields.dt = dt;
+        self.flux
+            .prepare(&self.eos, &mut ws.fields, &state.x, self.body.gravity);
+        self.pair_fluxes(state, ws);
+        info.dt_rho = self.gather(state, ws, rates);
+        (info, dt)
     }
 
     fn kernel_values(&self, ws: &mut Workspace<D>) {
@@ -164,21 +181,25 @@ where
             });
     }
 
-    /// E_i = Σ_j ω_j ∇W_ij ⊗ (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (§2.4).
-    fn renormalisation(&self, state: &State<D>, ws: &mut Workspace<D>) {
+    /// E_i = Σ_j ω_j ∇W_ij ⊗ (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (§2.4);
+    /// returns C = h max_i Σ_j ω_j |∇W_ij|.
+    fn renormalisation(&self, state: &State<D>, ws: &mut Workspace<D>) -> f64 {
         let (nl, kern) = (&ws.neighbours, &ws.kernel);
         let clamp = self.lambda_clamp;
+        let h = self.kernel.h();
         ws.fields
             .lambda
             .par_iter_mut()
             .zip(ws.fields.b.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (lambda, b))| {
+            .map(|(i, (lambda, b))| {
                 let mut e = Matrix::<D>::zeros();
+                let mut c = 0.0;
                 nl.for_each(i, |nb| {
                     // (sign ∇W)(−sign r_ij)ᵀ: the signs cancel.
                     let p = &nl.pairs[nb.pair];
                     e -= kern.grad[nb.pair] * p.rij.transpose() * state.omega[nb.j];
+                    c += state.omega[nb.j] * kern.grad[nb.pair].norm();
                 });
                 *lambda = lambda_min(&e);
                 *b = if A::RENORMALISED {
@@ -186,7 +207,9 @@ where
                 } else {
                     Matrix::<D>::identity()
                 };
-            });
+                h * c
+            })
+            .reduce(|| 0.0, f64::max)
     }
 
     /// Renormalised gradients D^R ρ and D^R v for MUSCL (§2.4, §3.2).
@@ -256,8 +279,8 @@ where
     }
 
     /// Sums the pair exchanges into the rates of each particle, adds the Lagrangian part of
-    /// the volume equation (§12 F2) and the body forces.
-    fn gather(&self, state: &State<D>, ws: &Workspace<D>, rates: &mut Rates<D>) {
+    /// the volume equation (§12 F2) and the body forces; returns the positivity limit Δt_ρ.
+    fn gather(&self, state: &State<D>, ws: &Workspace<D>, rates: &mut Rates<D>) -> f64 {
         rates.resize(state.len());
         let (nl, kern, f) = (&ws.neighbours, &ws.kernel, &ws.fields);
         let (lower, upper) = (&ws.exchange, &ws.exchange_upper);
@@ -273,8 +296,9 @@ where
             .zip(rates.momentum.par_iter_mut())
             .zip(rates.omega.par_iter_mut())
             .enumerate()
-            .for_each(|(i, ((dm, dq), dw))| {
+            .map(|(i, ((dm, dq), dw))| {
                 let mut m = 0.0;
+                let mut outflow = 0.0;
                 let mut q = Vector::<D>::zeros();
                 let mut ale = 0.0;
                 let mut div = 0.0;
@@ -294,6 +318,7 @@ where
                         upper[nb.pair]
                     };
                     m -= flux.mass;
+                    outflow += flux.mass.max(0.0);
                     q -= flux.momentum;
                     ale += vol;
                     let g = f.b[i] * kern.grad[nb.pair] * nb.sign;
@@ -305,6 +330,12 @@ where
                     *dq += g * state.mass[i];
                 }
                 *dw = state.omega[i] * div + ale;
-            });
+                if outflow > 0.0 {
+                    state.mass[i] / outflow
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .reduce(|| f64::INFINITY, f64::min)
     }
 }

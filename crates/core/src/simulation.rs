@@ -15,14 +15,16 @@ use rayon::prelude::*;
 
 /// The scheme and its scratch space, seen through the operations a simulation needs.
 pub trait Engine<const D: usize>: Send + Sync {
-    /// Evaluates the right-hand side of `state`.
+    /// Evaluates the right-hand side of `state`; `dt_rule` picks Δt from the stage's extremes
+    /// before the fluxes are computed. Returns the extremes and the Δt used.
     fn evaluate(
         &mut self,
         state: &State<D>,
         domain: &Domain<D>,
         transport: &dyn TransportVelocity<D>,
         rates: &mut Rates<D>,
-    ) -> StageInfo;
+        dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
+    ) -> (StageInfo, f64);
     /// Scratch space of the last evaluation (neighbours, fields).
     fn workspace(&self) -> &Workspace<D>;
     /// Pressure p(ρ).
@@ -55,9 +57,16 @@ where
         domain: &Domain<D>,
         transport: &dyn TransportVelocity<D>,
         rates: &mut Rates<D>,
-    ) -> StageInfo {
-        self.scheme
-            .evaluate(state, domain, transport, &mut self.workspace, rates)
+        dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
+    ) -> (StageInfo, f64) {
+        self.scheme.evaluate(
+            state,
+            domain,
+            transport,
+            &mut self.workspace,
+            rates,
+            dt_rule,
+        )
     }
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
@@ -93,13 +102,62 @@ where
     })
 }
 
-/// Time-step rule: Δt = cfl · h / max_i(c_i + |v_i − v0_i|), and Δt ≤ 0.25 √(h/|g|).
+/// How Δt follows from the particle set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepRule {
+    /// Δt = cfl · h / max_i(c_i + |v_i − v0_i|): the Courant rule of the Riemann scheme (§3.4).
+    Courant,
+    /// Δt = cfl · h / (C c_max) with C = h max_i Σ_j ω_j |∇W_ij| measured on the particle set:
+    /// the γ-SPH-ALE rule, cfl = 0.15 in the talk (SCHEME §4.3, §12 F11).
+    Geometric,
+}
+
+/// Time-step control; under gravity also Δt ≤ 0.25 √(h/|g|), and always Δt ≤ the previous
+/// step's positivity limit Δt_ρ (SCHEME §4.5).
 #[derive(Clone, Copy, Debug)]
 pub struct TimeStepControl {
-    /// Courant number relative to h.
+    /// Which rule.
+    pub rule: StepRule,
+    /// Its Courant number.
     pub cfl: f64,
     /// Optional hard cap on Δt.
     pub max_dt: Option<f64>,
+}
+
+/// Everything the step-size choice reads, so it can run inside the scheme's evaluation.
+struct StepChoice {
+    control: TimeStepControl,
+    h: f64,
+    gravity: Option<f64>,
+    dt_rho: f64,
+    remaining: f64,
+}
+
+impl StepChoice {
+    /// The step size, and whether it lands exactly on the target time.
+    fn choose(&self, info: &StageInfo) -> (f64, bool) {
+        let c = &self.control;
+        let mut dt = match c.rule {
+            StepRule::Courant => c.cfl * self.h / (info.c_max + info.w_max),
+            StepRule::Geometric => c.cfl * self.h / (info.c_geom.max(1e-300) * info.c_max),
+        };
+        if let Some(g) = self.gravity.filter(|&g| g > 0.0) {
+            dt = dt.min(0.25 * (self.h / g).sqrt());
+        }
+        if let Some(cap) = c.max_dt {
+            dt = dt.min(cap);
+        }
+        dt = dt.min(self.dt_rho);
+        // Land exactly on the target instead of leaving a sliver step behind.
+        let remaining = self.remaining;
+        if remaining <= dt {
+            (remaining, true)
+        } else if remaining < 2.0 * dt {
+            (0.5 * remaining, false)
+        } else {
+            (dt, false)
+        }
+    }
 }
 
 /// A run that went unstable: which particle, which quantity, which step.
@@ -156,6 +214,7 @@ pub struct Simulation<const D: usize> {
     first_rates: Rates<D>,
     rates: Rates<D>,
     last_dt: f64,
+    dt_rho: f64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -188,7 +247,14 @@ impl<const D: usize> Simulation<D> {
             first_rates: Rates::default(),
             rates: Rates::default(),
             last_dt: 0.0,
+            dt_rho: f64::INFINITY,
         })
+    }
+
+    /// Replaces the transport-velocity model (e.g. a user-defined v0 field).
+    pub fn with_transport(mut self, transport: Box<dyn TransportVelocity<D>>) -> Self {
+        self.transport = transport;
+        self
     }
 
     /// Runs `f` inside this simulation's thread pool.
@@ -255,14 +321,26 @@ impl<const D: usize> Simulation<D> {
             }
         }
         self.load_state();
-        let info = self.engine.evaluate(
-            &self.u,
-            &self.domain,
-            &*self.transport,
-            &mut self.first_rates,
-        );
-        let (dt, lands) = self.time_step(&info, t_max);
+        let choice = StepChoice {
+            control: self.control,
+            h: self.engine.smoothing_length(),
+            gravity: self.engine.gravity().map(|g| g.norm()),
+            dt_rho: self.dt_rho,
+            remaining: t_max - self.time,
+        };
+        let mut lands = false;
         let (engine, transport, domain) = (&mut self.engine, &*self.transport, &self.domain);
+        let (info, dt) = engine.evaluate(
+            &self.u,
+            domain,
+            transport,
+            &mut self.first_rates,
+            &mut |info| {
+                let (dt, l) = choice.choose(info);
+                lands = l;
+                dt
+            },
+        );
         self.integrator.step(
             &mut self.u,
             &mut self.scratch,
@@ -270,7 +348,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
             dt,
             |s, r| {
-                engine.evaluate(s, domain, transport, r);
+                engine.evaluate(s, domain, transport, r, &mut |_| dt);
             },
         );
         if let Some(bad) = self.first_invalid() {
@@ -280,31 +358,8 @@ impl<const D: usize> Simulation<D> {
         self.time = if lands { t_max } else { self.time + dt };
         self.step += 1;
         self.last_dt = dt;
+        self.dt_rho = info.dt_rho;
         Ok(StepReport { dt, info })
-    }
-
-    /// The step size, and whether it lands exactly on `t_max`.
-    fn time_step(&self, info: &StageInfo, t_max: f64) -> (f64, bool) {
-        let h = self.engine.smoothing_length();
-        let mut dt = self.control.cfl * h / (info.c_max + info.w_max);
-        if let Some(g) = self.engine.gravity() {
-            let g = g.norm();
-            if g > 0.0 {
-                dt = dt.min(0.25 * (h / g).sqrt());
-            }
-        }
-        if let Some(cap) = self.control.max_dt {
-            dt = dt.min(cap);
-        }
-        let remaining = t_max - self.time;
-        // Land exactly on t_max instead of leaving a sliver step behind.
-        if remaining <= dt {
-            (remaining, true)
-        } else if remaining < 2.0 * dt {
-            (0.5 * remaining, false)
-        } else {
-            (dt, false)
-        }
     }
 
     fn load_state(&mut self) {

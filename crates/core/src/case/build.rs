@@ -3,18 +3,20 @@
 
 use super::profiles::{hydrostatic_density, rotating_patch_pressure};
 use super::spec::{
-    EosSpec, FluidSpec, IntegratorKind, KernelKind, LimiterKind, ProfileSpec, ReconstructionKind,
-    TransportKind,
+    EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
+    ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind,
 };
 use super::{Case, CaseError, ParticleInput, locate};
 use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
-use crate::flux::{FirstOrder, HllcFlux, Minmod, NumericalFlux, VanLeer};
+use crate::flux::{
+    FirstOrder, GammaFlux, GammaVariant, HllcFlux, Minmod, NumericalFlux, Transported, VanLeer,
+};
 use crate::integrate::Integrator;
 use crate::kernel::{CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4};
 use crate::particles::{ParticleKind, Particles};
 use crate::renormalisation::{Plain, Symmetric};
 use crate::scheme::{BodyForce, FluidScheme};
-use crate::simulation::{Engine, Simulation, TimeStepControl, engine};
+use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
 use crate::transport::{Eulerian, Lagrangian, TransportVelocity, Xsph};
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -97,13 +99,17 @@ fn with_eos<const D: usize, E: EquationOfState>(
             epsilon: s.scheme.xsph_epsilon,
         }),
     };
-    let integrator = match s.time.integrator {
+    let integrator = match s.integrator() {
         IntegratorKind::Euler => Integrator::ForwardEuler,
         IntegratorKind::SspRk2 => Integrator::SspRk2,
         IntegratorKind::SspRk3 => Integrator::SspRk3,
     };
     let control = TimeStepControl {
-        cfl: s.time.cfl,
+        rule: match s.step_rule() {
+            StepRuleKind::Courant => StepRule::Courant,
+            StepRuleKind::Geometric => StepRule::Geometric,
+        },
+        cfl: s.cfl(),
         max_dt: s.time.max_dt,
     };
     Simulation::new(
@@ -122,6 +128,30 @@ fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
     eos: E,
 ) -> Box<dyn Engine<D>> {
     let sc = &case.spec.scheme;
+    if sc.flux == FluxKind::Gamma {
+        let variant = match sc.gamma_variant {
+            GammaVariantKind::Pair => GammaVariant::Pair,
+            GammaVariantKind::Particle => GammaVariant::Particle,
+        };
+        let transported = match sc.transported {
+            TransportedKind::Upwind => Transported::Upwind,
+            TransportedKind::UpwindMuscl => Transported::UpwindMuscl,
+            TransportedKind::Centred => Transported::Centred,
+        };
+        let (gamma, alpha, lambda) = (sc.gamma, sc.alpha, sc.surface_lambda);
+        return match sc.limiter {
+            LimiterKind::Minmod => with_flux::<D, K, E, _>(
+                case,
+                eos,
+                GammaFlux::<Minmod>::new(gamma, alpha, variant, transported, lambda),
+            ),
+            LimiterKind::VanLeer => with_flux::<D, K, E, _>(
+                case,
+                eos,
+                GammaFlux::<VanLeer>::new(gamma, alpha, variant, transported, lambda),
+            ),
+        };
+    }
     match (sc.reconstruction, sc.limiter) {
         (ReconstructionKind::FirstOrder, _) => {
             with_flux::<D, K, E, _>(case, eos, HllcFlux::<FirstOrder>::new(sc.surface_lambda))

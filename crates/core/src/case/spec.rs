@@ -148,6 +148,14 @@ pub struct SchemeSpec {
     pub transport: TransportKind,
     /// XSPH ε.
     pub xsph_epsilon: f64,
+    /// γ of γ-SPH-ALE (acoustic normalisation for the pair variant; talk range 0.68–0.98).
+    pub gamma: f64,
+    /// α of γ-SPH-ALE (talk range 0.5–1.16).
+    pub alpha: f64,
+    /// Where the γ term lives.
+    pub gamma_variant: GammaVariantKind,
+    /// How γ-SPH-ALE transports ρ and ρv across the pair interface.
+    pub transported: TransportedKind,
 }
 
 impl Default for SchemeSpec {
@@ -161,6 +169,10 @@ impl Default for SchemeSpec {
             surface_lambda: 0.75,
             transport: TransportKind::Lagrangian,
             xsph_epsilon: 0.5,
+            gamma: 0.8,
+            alpha: 0.8,
+            gamma_variant: GammaVariantKind::Pair,
+            transported: TransportedKind::Upwind,
         }
     }
 }
@@ -171,6 +183,40 @@ impl Default for SchemeSpec {
 pub enum FluxKind {
     /// MUSCL-HLLC Riemann flux (SCHEME §3).
     Hllc,
+    /// γ-SPH-ALE (SCHEME §4, §12).
+    Gamma,
+}
+
+/// γ-term variants (SCHEME §4.4).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GammaVariantKind {
+    /// V2, pair-compact (primary).
+    Pair,
+    /// V1, particle-level (comparison).
+    Particle,
+}
+
+/// Transported values of γ-SPH-ALE.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TransportedKind {
+    /// Upwind particle values.
+    Upwind,
+    /// Limited reconstruction from the upwind particle.
+    UpwindMuscl,
+    /// Pair mean.
+    Centred,
+}
+
+/// Time-step rules.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum StepRuleKind {
+    /// cfl · h / max(c + |v − v0|).
+    Courant,
+    /// cfl · h / (C c_max).
+    Geometric,
 }
 
 /// Reconstructions.
@@ -213,21 +259,40 @@ pub struct TimeSpec {
     pub end: f64,
     /// Time between outputs (default: only the start and the end).
     pub output_interval: Option<f64>,
-    /// Integrator (default SSP-RK2).
-    #[serde(default = "default_integrator")]
-    pub integrator: IntegratorKind,
-    /// Courant number relative to h (default 0.2).
-    #[serde(default = "default_cfl")]
-    pub cfl: f64,
+    /// Integrator (default SSP-RK2 for HLLC, forward Euler for γ-SPH-ALE).
+    pub integrator: Option<IntegratorKind>,
+    /// Step rule (default `courant` for HLLC, `geometric` for γ-SPH-ALE).
+    pub step_rule: Option<StepRuleKind>,
+    /// Courant number of the rule (default 0.2 for `courant`, 0.15 for `geometric`).
+    pub cfl: Option<f64>,
     /// Optional cap on Δt.
     pub max_dt: Option<f64>,
 }
 
-fn default_integrator() -> IntegratorKind {
-    IntegratorKind::SspRk2
-}
-fn default_cfl() -> f64 {
-    0.2
+impl CaseSpec {
+    /// The integrator, defaulted by flux: forward Euler is part of γ-SPH-ALE (SCHEME §11.4).
+    pub fn integrator(&self) -> IntegratorKind {
+        self.time.integrator.unwrap_or(match self.scheme.flux {
+            FluxKind::Hllc => IntegratorKind::SspRk2,
+            FluxKind::Gamma => IntegratorKind::Euler,
+        })
+    }
+
+    /// The time-step rule, defaulted by flux.
+    pub fn step_rule(&self) -> StepRuleKind {
+        self.time.step_rule.unwrap_or(match self.scheme.flux {
+            FluxKind::Hllc => StepRuleKind::Courant,
+            FluxKind::Gamma => StepRuleKind::Geometric,
+        })
+    }
+
+    /// The Courant number, defaulted by rule (0.15 is the talk's γ-SPH-ALE value).
+    pub fn cfl(&self) -> f64 {
+        self.time.cfl.unwrap_or(match self.step_rule() {
+            StepRuleKind::Courant => 0.2,
+            StepRuleKind::Geometric => 0.15,
+        })
+    }
 }
 
 /// Integrators.

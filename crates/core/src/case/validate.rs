@@ -179,12 +179,14 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     if let Some(dt) = s.time.max_dt {
         c.positive("time.max_dt", dt, "the time-step cap")?;
     }
-    if !(s.time.cfl > 0.0 && s.time.cfl <= 1.0) {
+    if !(s.cfl() > 0.0 && s.cfl() <= 1.0) {
         return Err(c.fail(
             "time.cfl",
-            format!("= {}: the Courant number must lie in (0, 1]", s.time.cfl),
+            format!("= {}: the Courant number must lie in (0, 1]", s.cfl()),
         ));
     }
+    c.within("scheme.gamma", sc.gamma, 0.0, 100.0, "γ")?;
+    c.within("scheme.alpha", sc.alpha, 0.0, 100.0, "α")?;
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
     }

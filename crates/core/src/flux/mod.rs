@@ -3,9 +3,11 @@
 //! A flux returns G_ij·A_ij, the flux of (ρ, ρv) through the pair's interface scaled by |A_ij|;
 //! the scheme multiplies it by 2 ω_i ω_j and subtracts it from i and adds it to j.
 
+mod gamma;
 mod hllc;
 mod muscl;
 
+pub use gamma::{GammaFlux, GammaVariant, Transported};
 pub use hllc::{HllcFlux, RiemannState, hllc_ale};
 pub use muscl::{FirstOrder, Limiter, Minmod, VanLeer, limited_slope};
 
@@ -36,6 +38,16 @@ impl<const D: usize> PairFlux<D> {
 pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
     /// Whether the flux reads `Fields::grad_rho` / `Fields::grad_v` (computed only if so).
     const NEEDS_GRADIENTS: bool;
+    /// Per-particle fields the flux needs, computed once per stage after the slopes, when
+    /// `fields.dt` is known. Positions `x`, gravity `gravity`.
+    fn prepare<E: EquationOfState>(
+        &self,
+        _eos: &E,
+        _fields: &mut Fields<D>,
+        _x: &[Vector<D>],
+        _gravity: Option<Vector<D>>,
+    ) {
+    }
     /// G_ij·A_ij for the pair (i, j) with `rij` = x_i − x_j and `a` = A_ij; i is the left state.
     fn pair_flux<E: EquationOfState>(
         &self,

@@ -1,0 +1,176 @@
+//! γ-SPH-ALE (Collé, Limido & Vila, JCP 2019), as reconstructed in SCHEME §4.3 with the
+//! binding edits of §12 (F1, F6, F7): the centred flux plus two Δt-scaled stabilisations
+//! that vanish as M → 0 — a transport velocity shifted down the total-potential gradient
+//! (the γ term, in mass and momentum fluxes) and a divergence correction of the pressure
+//! (the α term). No pairwise velocity jump enters the pressure (§11.2).
+
+use super::muscl::{Limiter, limited_slope};
+use super::{NumericalFlux, PairFlux};
+use crate::Vector;
+use crate::eos::EquationOfState;
+use crate::fields::Fields;
+use rayon::prelude::*;
+
+/// Where the γ term lives (SCHEME §4.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GammaVariant {
+    /// V2, the primary form (§12 F1, F7): pair-compact
+    /// δv_ij = γ (Ψ_j − Ψ_i)/(2 c̄_ij) n_ij, γ in the acoustic normalisation (γ = 1 is the
+    /// acoustic Godunov value), Ψ = Φ(ρ) − g·x the total potential (well-balanced, §10.10).
+    Pair,
+    /// V1, for comparison: particle-level δv_i = γ Δt (D^R Ψ)_i, averaged over the pair. Its
+    /// wide stencil leaves checkerboard modes undamped (§11.8).
+    Particle,
+}
+
+/// How the transported density and momentum are taken at the pair interface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transported {
+    /// The upwind particle's values (positivity, §4.5); O(|w|) dissipation.
+    Upwind,
+    /// Limited linear reconstruction from the upwind particle to the midpoint (§12 F6: cuts
+    /// the upwind loss), falling back to first order at free surfaces.
+    UpwindMuscl,
+    /// The pair mean: least dissipative, but it can produce energy at low Mach (§12 F6).
+    Centred,
+}
+
+/// The γ-SPH-ALE pair flux with limiter `L` for the `UpwindMuscl` transport.
+#[derive(Clone, Copy, Debug)]
+pub struct GammaFlux<L: Limiter> {
+    /// γ (acoustic normalisation for V2, SCHEME §4.3 normalisation for V1).
+    pub gamma: f64,
+    /// α of π_i = p_i − α Δt ρ_i c_i² (D^R·v)_i.
+    pub alpha: f64,
+    /// V1 or V2.
+    pub variant: GammaVariant,
+    /// Transported values.
+    pub transported: Transported,
+    /// Below this λ_min the reconstruction of transported values falls back to upwind.
+    pub surface_lambda: f64,
+    _limiter: std::marker::PhantomData<L>,
+}
+
+impl<L: Limiter> GammaFlux<L> {
+    /// The γ flux with its parameters.
+    pub fn new(
+        gamma: f64,
+        alpha: f64,
+        variant: GammaVariant,
+        transported: Transported,
+        surface_lambda: f64,
+    ) -> Self {
+        Self {
+            gamma,
+            alpha,
+            variant,
+            transported,
+            surface_lambda,
+            _limiter: std::marker::PhantomData,
+        }
+    }
+
+    /// ρ and ρv of particle `k` reconstructed towards its partner at `towards` = x_partner − x_k.
+    #[inline]
+    fn transported_from<const D: usize>(
+        &self,
+        f: &Fields<D>,
+        k: usize,
+        other: usize,
+        towards: &Vector<D>,
+    ) -> (f64, Vector<D>) {
+        let (rho, v) = (f.rho[k], f.v[k]);
+        if self.transported != Transported::UpwindMuscl
+            || f.lambda[k] < self.surface_lambda
+            || f.lambda[other] < self.surface_lambda
+        {
+            return (rho, v * rho);
+        }
+        let r = rho + limited_slope::<L>(f.grad_rho[k].dot(towards), f.rho[other] - rho);
+        let g = f.grad_v[k] * towards;
+        let dv = f.v[other] - v;
+        let vr = Vector::<D>::from_fn(|a, _| v[a] + limited_slope::<L>(g[a], dv[a]));
+        if r <= 0.0 {
+            (rho, v * rho)
+        } else {
+            (r, vr * r)
+        }
+    }
+}
+
+impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
+    // D^R·v for the α term (and the slopes of the reconstructed transport).
+    const NEEDS_GRADIENTS: bool = true;
+
+    fn prepare<E: EquationOfState>(
+        &self,
+        eos: &E,
+        f: &mut Fields<D>,
+        x: &[Vector<D>],
+        gravity: Option<Vector<D>>,
+    ) {
+        let g = gravity.unwrap_or_else(Vector::<D>::zeros);
+        let dt = f.dt;
+        let (alpha, gamma, particle) = (
+            self.alpha,
+            self.gamma,
+            self.variant == GammaVariant::Particle,
+        );
+        let n = f.rho.len();
+        f.psi.resize(n, 0.0);
+        f.pi.resize(n, 0.0);
+        f.dv.resize(if particle { n } else { 0 }, Vector::<D>::zeros());
+        let (rho, p, c, grad_rho, grad_v) = (&f.rho, &f.p, &f.c, &f.grad_rho, &f.grad_v);
+        f.psi
+            .par_iter_mut()
+            .zip(f.pi.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (psi, pi))| {
+                *psi = eos.enthalpy(rho[i]) - g.dot(&x[i]);
+                *pi = p[i] - alpha * dt * rho[i] * c[i] * c[i] * grad_v[i].trace();
+            });
+        if particle {
+            // D^R Ψ = (c²/ρ) D^R ρ − g, exact for the barotropic enthalpy to first order.
+            f.dv.par_iter_mut().enumerate().for_each(|(i, dv)| {
+                *dv = (grad_rho[i] * (c[i] * c[i] / rho[i]) - g) * (gamma * dt);
+            });
+        }
+    }
+
+    #[inline]
+    fn pair_flux<E: EquationOfState>(
+        &self,
+        _eos: &E,
+        f: &Fields<D>,
+        i: usize,
+        j: usize,
+        rij: &Vector<D>,
+        a: &Vector<D>,
+    ) -> PairFlux<D> {
+        let mut w = ((f.v[i] - f.v0[i]) + (f.v[j] - f.v0[j])) * 0.5;
+        match self.variant {
+            GammaVariant::Pair => {
+                let r = rij.norm();
+                if r > 0.0 {
+                    // n_ij points from i to j, i.e. along −r_ij.
+                    let c_bar = 0.5 * (f.c[i] + f.c[j]);
+                    w += rij * (self.gamma * (f.psi[j] - f.psi[i]) / (2.0 * c_bar * r));
+                }
+            }
+            GammaVariant::Particle => w -= (f.dv[i] + f.dv[j]) * 0.5,
+        }
+        let s = w.dot(a);
+        let (rho, momentum) = match self.transported {
+            Transported::Centred => (
+                0.5 * (f.rho[i] + f.rho[j]),
+                (f.v[i] * f.rho[i] + f.v[j] * f.rho[j]) * 0.5,
+            ),
+            _ if s >= 0.0 => self.transported_from(f, i, j, &-rij),
+            _ => self.transported_from(f, j, i, rij),
+        };
+        PairFlux {
+            mass: rho * s,
+            momentum: momentum * s + a * (0.5 * (f.pi[i] + f.pi[j])),
+        }
+    }
+}
