@@ -107,13 +107,14 @@ const FLUX: [&str; 6] = [
     "reconstruction = \"muscl\"\nlimiter = \"minmod\"",
     "reconstruction = \"muscl\"\nlimiter = \"van_leer\"",
     "flux = \"gamma\"\ntransported = \"upwind\"",
-    "flux = \"gamma\"\ntransported = \"upwind_muscl\"\ngamma_variant = \"particle\"",
-    "flux = \"gamma\"\ntransported = \"centred\"\ngamma = 0.9\nalpha = 1.0",
+    "flux = \"gamma\"\ntransported = \"upwind_muscl\"",
+    "flux = \"gamma\"\ngamma_variant = \"particle\"\ngamma = 0.9\nalpha = 1.0",
 ];
-const TRANSPORT: [&str; 3] = [
+const TRANSPORT: [&str; 4] = [
     "transport = \"lagrangian\"",
     "transport = \"eulerian\"",
     "transport = \"xsph\"",
+    "transport = \"shifting\"",
 ];
 
 proptest! {
@@ -122,7 +123,7 @@ proptest! {
     /// Σωρ and Σωρv are conserved to round-off over 1000 steps for every flux, transport
     /// velocity and EOS, renormalised or not.
     #[test]
-    fn mass_and_momentum_are_conserved(eos in 0usize..3, flux in 0usize..6, transport in 0usize..3,
+    fn mass_and_momentum_are_conserved(eos in 0usize..3, flux in 0usize..6, transport in 0usize..4,
                                        renormalise: bool, seed: u64) {
         // Known limitation, not a conservation failure: fixed (Eulerian) particles on a
         // disordered set feel the zeroth-order error p Σ_j ω_j A_ij, which the ideal gas's
@@ -203,12 +204,12 @@ fn free_stream_is_preserved_for_any_transport() {
     for (transport, flux) in (0..4).flat_map(|t| [(t, 2), (t, 3), (t, 4)]) {
         let mut sim = build(&case_text(
             EOS[0],
-            &format!("{}\n{}", FLUX[flux], TRANSPORT[transport % 3]),
+            &format!("{}\n{}", FLUX[flux], TRANSPORT[transport % 4]),
         ));
         randomise(&mut sim, 11, 0.3, 0.0, 0.0);
         let u = Vector::<2>::new(0.7, -0.4);
         sim.particles.v.iter_mut().for_each(|v| *v = u);
-        if transport == 3 {
+        if transport == 4 {
             sim = sim.with_transport(Box::new(RandomTransport(random.clone())));
         }
         for _ in 0..100 {
@@ -229,13 +230,13 @@ fn free_stream_is_preserved_for_any_transport() {
             v_err <= 1e-12,
             "transport {transport}, flux {flux}: v error {v_err:e}"
         );
-        if transport == 1 || transport == 3 {
+        if transport == 1 || transport >= 3 {
             let moved: f64 = p
                 .omega
                 .iter()
                 .map(|w| (w * (N * N) as f64 - 1.0).abs())
                 .fold(0.0, f64::max);
-            // Eulerian and random v0 move mass between particles: volumes change, ρ does not.
+            // Eulerian, shifting and random v0 move mass between particles: volumes change, ρ does not.
             assert!(
                 moved > 1e-6,
                 "transport {transport}: volumes should change on a disordered set"

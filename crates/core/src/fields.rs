@@ -18,6 +18,8 @@ pub struct Fields<const D: usize> {
     pub c: Vec<f64>,
     /// λ_min(sym E_i): ≈ 1 in the bulk, small at free surfaces.
     pub lambda: Vec<f64>,
+    /// Unit eigenvector of sym E_i for λ_min: the free-surface normal (up to sign).
+    pub normal: Vec<Vector<D>>,
     /// Renormalisation matrix B_i (identity when renormalisation is off or clamped).
     pub b: Vec<Matrix<D>>,
     /// Renormalised density gradient (MUSCL only).
@@ -43,6 +45,7 @@ impl<const D: usize> Fields<D> {
         self.p.resize(n, 0.0);
         self.c.resize(n, 0.0);
         self.lambda.resize(n, 1.0);
+        self.normal.resize(n, Vector::<D>::zeros());
         self.b.resize(n, Matrix::<D>::identity());
         let g = if with_gradients { n } else { 0 };
         self.grad_rho.resize(g, Vector::<D>::zeros());

@@ -10,7 +10,7 @@ use crate::flux::{NumericalFlux, PairFlux};
 use crate::integrate::{Rates, State};
 use crate::kernel::{Kernel, SmoothingKernel};
 use crate::neighbors::NeighbourList;
-use crate::renormalisation::{PairGradient, clamped_inverse, lambda_min};
+use crate::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
 use crate::transport::{TransportInput, TransportVelocity};
 use crate::{Domain, Matrix, Vector};
 use rayon::prelude::*;
@@ -19,8 +19,7 @@ use std::marker::PhantomData;
 /// Per-stage extremes that set the time step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StageInfo {
-    /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| (SCHEME §2.6, §4.5); 0 when the
-    /// stage computed no moment matrices.
+    /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| (SCHEME §2.6, §4.5).
     pub c_geom: f64,
     /// Positivity limit Δt_ρ = min_i m_i / (mass outflow rate of i) of this stage (§4.5).
     pub dt_rho: f64,
@@ -111,11 +110,8 @@ where
         self.kernel_values(ws);
         ws.fields.resize(n, F::NEEDS_GRADIENTS);
         self.equation_of_state(state, &mut ws.fields);
-        let c_geom = if A::RENORMALISED || F::NEEDS_GRADIENTS {
-            self.renormalisation(state, ws)
-        } else {
-            0.0
-        };
+        // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
+        let c_geom = self.renormalisation(state, ws);
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
             &TransportInput {
@@ -190,9 +186,14 @@ where
         ws.fields
             .lambda
             .par_iter_mut()
-            .zip(ws.fields.b.par_iter_mut())
+            .zip(
+                ws.fields
+                    .b
+                    .par_iter_mut()
+                    .zip(ws.fields.normal.par_iter_mut()),
+            )
             .enumerate()
-            .map(|(i, (lambda, b))| {
+            .map(|(i, (lambda, (b, normal)))| {
                 let mut e = Matrix::<D>::zeros();
                 let mut c = 0.0;
                 nl.for_each(i, |nb| {
@@ -201,7 +202,9 @@ where
                     e -= kern.grad[nb.pair] * p.rij.transpose() * state.omega[nb.j];
                     c += state.omega[nb.j] * kern.grad[nb.pair].norm();
                 });
-                *lambda = lambda_min(&e);
+                let (values, vectors) = symmetric_eigen(&((e + e.transpose()) * 0.5));
+                *lambda = values[0];
+                *normal = vectors.column(0).into_owned();
                 *b = if A::RENORMALISED {
                     clamped_inverse(&e, *lambda, clamp)
                 } else {

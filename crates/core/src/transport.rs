@@ -7,7 +7,7 @@ use crate::fields::{Fields, PairKernel};
 use crate::neighbors::NeighbourList;
 use rayon::prelude::*;
 
-/// What a transport-velocity model can read.
+/// What a transport-velocity model can read (λ_min and normals are those of this stage).
 pub struct TransportInput<'a, const D: usize> {
     /// Current fields (ρ, v, …).
     pub fields: &'a Fields<D>,
@@ -75,6 +75,64 @@ impl<const D: usize> TransportVelocity<D> for Xsph {
                 sum += (f.v[j] - f.v[i]) * (weight * input.kernel.w[nb.pair]);
             });
             *out = f.v[i] + sum * self.epsilon;
+        });
+    }
+}
+
+/// Particle shifting as a transport velocity (SCHEME §5 with §12 F3–F5): v0 = v + δv_s,
+/// δv_s,i = −2h U_max Σ_j ω_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
+/// global speed U_max = max_j |v_j| (a local speed switches the shift off at stagnation
+/// points, F4). At free surfaces (λ_min below `lambda_high`) only the tangential part is kept,
+/// and none below `lambda_low`. Purely Lagrangian particles clump under tension (F3).
+#[derive(Clone, Copy, Debug)]
+pub struct Shifting {
+    /// Smoothing length h.
+    pub h: f64,
+    /// W(Δx), the kernel at the initial spacing.
+    pub w_reference: f64,
+    /// R of the anti-clumping term (0.2).
+    pub r: f64,
+    /// Its exponent n (4).
+    pub exponent: i32,
+    /// |δv_s| ≤ clamp · U_max (0.4).
+    pub clamp: f64,
+    /// No shift below this λ_min (isolated or splashing particles).
+    pub lambda_low: f64,
+    /// Tangential-only shift below this λ_min (free-surface layers).
+    pub lambda_high: f64,
+}
+
+impl<const D: usize> TransportVelocity<D> for Shifting {
+    fn name(&self) -> &'static str {
+        "shifting"
+    }
+    fn compute(&self, input: &TransportInput<'_, D>, v0: &mut [Vector<D>]) {
+        let f = input.fields;
+        let u_max = f.v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
+        let (kern, nl) = (input.kernel, input.neighbours);
+        v0.par_iter_mut().enumerate().for_each(|(i, out)| {
+            let lambda = f.lambda[i];
+            if lambda < self.lambda_low || u_max == 0.0 {
+                *out = f.v[i];
+                return;
+            }
+            let mut sum = Vector::<D>::zeros();
+            nl.for_each(i, |nb| {
+                let ratio = kern.w[nb.pair] / self.w_reference;
+                let weight = input.omega[nb.j] * (1.0 + self.r * ratio.powi(self.exponent));
+                sum += kern.grad[nb.pair] * (nb.sign * weight);
+            });
+            let mut shift = sum * (-2.0 * self.h * u_max);
+            let limit = self.clamp * u_max;
+            let norm = shift.norm();
+            if norm > limit {
+                shift *= limit / norm;
+            }
+            if lambda < self.lambda_high {
+                let n = f.normal[i];
+                shift -= n * shift.dot(&n);
+            }
+            *out = f.v[i] + shift;
         });
     }
 }

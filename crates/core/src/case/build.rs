@@ -14,10 +14,11 @@ use crate::flux::{
 use crate::integrate::Integrator;
 use crate::kernel::{CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4};
 use crate::particles::{ParticleKind, Particles};
+use crate::renormalisation::lattice_surface_lambdas;
 use crate::renormalisation::{Plain, Symmetric};
 use crate::scheme::{BodyForce, FluidScheme};
 use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
-use crate::transport::{Eulerian, Lagrangian, TransportVelocity, Xsph};
+use crate::transport::{Eulerian, Lagrangian, Shifting, TransportVelocity, Xsph};
 use crate::{Domain, Vector};
 use rayon::prelude::*;
 
@@ -98,6 +99,7 @@ fn with_eos<const D: usize, E: EquationOfState>(
         TransportKind::Xsph => Box::new(Xsph {
             epsilon: s.scheme.xsph_epsilon,
         }),
+        TransportKind::Shifting => Box::new(shifting::<D>(case)),
     };
     let integrator = match s.integrator() {
         IntegratorKind::Euler => Integrator::ForwardEuler,
@@ -121,6 +123,42 @@ fn with_eos<const D: usize, E: EquationOfState>(
         key: None,
         message: format!("cannot start {threads:?} threads: {e}"),
     })
+}
+
+/// The shifting transport of the case, with free-surface thresholds derived from the lattice
+/// values of its kernel and h/Δx unless given: λ_low = half the surface layer's λ_min,
+/// λ_high = midway between the second layer's and the bulk's (0.25 and 0.94 for Wendland C2 at
+/// h/Δx = 1.33, where the prototype found 0.95 right, SCHEME §12 F5).
+fn shifting<const D: usize>(case: &Case) -> Shifting {
+    let (s, sc) = (&case.spec, &case.spec.scheme);
+    let h_over_dx = s.resolution.h_over_dx;
+    let h = h_over_dx * s.resolution.dx;
+    let (w_reference, [surface, second, bulk]) = match s.kernel.kind {
+        KernelKind::WendlandC2 => (
+            SmoothingKernel::<WendlandC2, D>::new(h).value(s.resolution.dx),
+            lattice_surface_lambdas::<WendlandC2, D>(h_over_dx),
+        ),
+        KernelKind::WendlandC4 => (
+            SmoothingKernel::<WendlandC4, D>::new(h).value(s.resolution.dx),
+            lattice_surface_lambdas::<WendlandC4, D>(h_over_dx),
+        ),
+        KernelKind::CubicSpline => (
+            SmoothingKernel::<CubicSpline, D>::new(h).value(s.resolution.dx),
+            lattice_surface_lambdas::<CubicSpline, D>(h_over_dx),
+        ),
+    };
+    let [lambda_low, lambda_high] = sc
+        .shift_lambda
+        .unwrap_or([0.5 * surface, 0.5 * (second + bulk)]);
+    Shifting {
+        h,
+        w_reference,
+        r: sc.shift_r,
+        exponent: sc.shift_exponent,
+        clamp: sc.shift_clamp,
+        lambda_low,
+        lambda_high,
+    }
 }
 
 fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(

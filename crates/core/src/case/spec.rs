@@ -156,6 +156,15 @@ pub struct SchemeSpec {
     pub gamma_variant: GammaVariantKind,
     /// How γ-SPH-ALE transports ρ and ρv across the pair interface.
     pub transported: TransportedKind,
+    /// Shifting: R of the anti-clumping term.
+    pub shift_r: f64,
+    /// Shifting: exponent n of the anti-clumping term.
+    pub shift_exponent: i32,
+    /// Shifting: |δv_s| ≤ shift_clamp · U_max.
+    pub shift_clamp: f64,
+    /// Shifting: [λ_low, λ_high] free-surface thresholds (default: derived from the lattice
+    /// values of the kernel at this h/Δx, SCHEME §12 F5).
+    pub shift_lambda: Option<[f64; 2]>,
 }
 
 impl Default for SchemeSpec {
@@ -173,6 +182,10 @@ impl Default for SchemeSpec {
             alpha: 0.8,
             gamma_variant: GammaVariantKind::Pair,
             transported: TransportedKind::Upwind,
+            shift_r: 0.2,
+            shift_exponent: 4,
+            shift_clamp: 0.4,
+            shift_lambda: None,
         }
     }
 }
@@ -249,6 +262,8 @@ pub enum TransportKind {
     Eulerian,
     /// XSPH.
     Xsph,
+    /// Particle shifting (SCHEME §12 F3–F5).
+    Shifting,
 }
 
 /// `[time]`.

@@ -186,6 +186,22 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         ));
     }
     c.within("scheme.gamma", sc.gamma, 0.0, 100.0, "γ")?;
+    c.within("scheme.shift_r", sc.shift_r, 0.0, 10.0, "the shifting R")?;
+    c.within(
+        "scheme.shift_clamp",
+        sc.shift_clamp,
+        0.0,
+        1.0,
+        "the shifting clamp",
+    )?;
+    if let Some([lo, hi]) = sc.shift_lambda
+        && !(0.0 <= lo && lo <= hi && hi <= 1.0)
+    {
+        return Err(c.fail(
+            "scheme.shift_lambda",
+            format!("= [{lo}, {hi}]: need 0 ≤ λ_low ≤ λ_high ≤ 1"),
+        ));
+    }
     c.within("scheme.alpha", sc.alpha, 0.0, 100.0, "α")?;
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
