@@ -129,6 +129,38 @@ pub fn clamped_inverse<const D: usize>(e: &Matrix<D>, lambda: f64, lambda_clamp:
     e.try_inverse().unwrap_or_else(Matrix::<D>::identity)
 }
 
+/// λ_min(sym E) on a cell-centred lattice (ω = Δx^d) below a flat free surface, for the first
+/// layer, the second layer and the bulk: the reference values from which free-surface
+/// thresholds are derived for a kernel and h/Δx (SCHEME §12 F5).
+pub fn lattice_surface_lambdas<K: crate::kernel::Kernel, const D: usize>(
+    h_over_dx: f64,
+) -> [f64; 3] {
+    let kernel = crate::kernel::SmoothingKernel::<K, D>::new(h_over_dx);
+    let reach = (2.0 * h_over_dx).ceil() as i64 + 1;
+    let lambda_at = |depth: i64| {
+        let mut e = Matrix::<D>::zeros();
+        // Offsets of every lattice neighbour; the last axis is vertical, fluid at k ≤ 0.
+        let side = (2 * reach + 1) as usize;
+        for flat in 0..side.pow(D as u32) {
+            let mut k = flat;
+            let offset = Vector::<D>::from_fn(|_, _| {
+                let c = (k % side) as i64 - reach;
+                k /= side;
+                c as f64
+            });
+            let height = -(depth as f64) + offset[D - 1];
+            if height > 0.0 || offset.norm() == 0.0 {
+                continue;
+            }
+            // x_i − x_j = −offset; E += ω ∇W_ij ⊗ (x_j − x_i) with Δx = ω = 1.
+            let grad = kernel.gradient(&-offset);
+            e += grad * offset.transpose();
+        }
+        lambda_min(&e)
+    };
+    [lambda_at(0), lambda_at(1), lambda_at(reach + 1)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,36 +199,4 @@ mod tests {
         let b = clamped_inverse(&e, lambda_min(&e), 0.4);
         assert!((b * e - Matrix::<2>::identity()).norm() < 1e-14);
     }
-}
-
-/// λ_min(sym E) on a cell-centred lattice (ω = Δx^d) below a flat free surface, for the first
-/// layer, the second layer and the bulk: the reference values from which free-surface
-/// thresholds are derived for a kernel and h/Δx (SCHEME §12 F5).
-pub fn lattice_surface_lambdas<K: crate::kernel::Kernel, const D: usize>(
-    h_over_dx: f64,
-) -> [f64; 3] {
-    let kernel = crate::kernel::SmoothingKernel::<K, D>::new(h_over_dx);
-    let reach = (2.0 * h_over_dx).ceil() as i64 + 1;
-    let lambda_at = |depth: i64| {
-        let mut e = Matrix::<D>::zeros();
-        // Offsets of every lattice neighbour; the last axis is vertical, fluid at k ≤ 0.
-        let side = (2 * reach + 1) as usize;
-        for flat in 0..side.pow(D as u32) {
-            let mut k = flat;
-            let offset = Vector::<D>::from_fn(|_, _| {
-                let c = (k % side) as i64 - reach;
-                k /= side;
-                c as f64
-            });
-            let height = -(depth as f64) + offset[D - 1];
-            if height > 0.0 || offset.norm() == 0.0 {
-                continue;
-            }
-            // x_i − x_j = −offset; E += ω ∇W_ij ⊗ (x_j − x_i) with Δx = ω = 1.
-            let grad = kernel.gradient(&-offset);
-            e += grad * offset.transpose();
-        }
-        lambda_min(&e)
-    };
-    [lambda_at(0), lambda_at(1), lambda_at(reach + 1)]
 }
