@@ -234,6 +234,45 @@ fn run_writes_the_documented_layout() {
     );
 }
 
+/// `[monitor]` writes a CSV row per sample time with the diagnostics and probe pressures.
+#[test]
+fn monitor_writes_a_time_series() {
+    let text = format!("{GOOD}[monitor]\nevery = 0.005\npressure = [[0.25, 0.5], [0.75, 0.5]]\n");
+    let (output, _, out) = run_text("monitor", &text, &[]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for column in ["time", "step", "mass", "momentum_x", "momentum_y", "kinetic_energy", "angular_momentum", "r_max", "aspect_ratio", "p_0", "p_1"] {
+        assert!(header.contains(&column), "column {column} missing from {header:?}");
+    }
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // t = 0, then the first step at or past 0.005, 0.010, 0.015, 0.020.
+    assert_eq!(rows.len(), 5, "{csv}");
+    assert_eq!(rows[0][col("time")], 0.0);
+    for (k, row) in rows.iter().enumerate().skip(1) {
+        let t = row[col("time")];
+        assert!(t >= 0.005 * k as f64 - 1e-12 && t < 0.005 * k as f64 + 0.005, "row {k}: t = {t}");
+        assert!(row.iter().all(|v| v.is_finite()));
+    }
+    // The probes start in the two halves of the initial density jump (1010 left, 1000 right):
+    // the Tait pressure is higher on the left.
+    assert!(rows[0][col("p_0")] > rows[0][col("p_1")] + 1.0, "{:?}", rows[0]);
+    let mass = col("mass");
+    assert!((rows[4][mass] - rows[0][mass]).abs() <= 1e-12 * rows[0][mass]);
+}
+
+#[test]
+fn bad_monitor_is_refused() {
+    let text = format!("{GOOD}[monitor]\nevery = 0.005\npressure = [[0.25]]\n");
+    assert_refused("monitor-point", &text, &[], &["monitor.pressure.0", "components"]);
+    let text = format!("{GOOD}[monitor]\nevery = -1.0\n");
+    assert_refused("monitor-every", &text, &[], &["monitor.every", "positive"]);
+}
+
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.
 #[test]
 fn unstable_run_stops_with_a_diagnosis_and_keeps_the_file() {

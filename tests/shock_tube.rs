@@ -94,60 +94,47 @@ fn gamma_sph_ale_is_stable_and_converges_on_coarse_grids() {
     assert!(e200 < 0.02, "E(1/200) = {:.3}%", e200 * 100.0);
 }
 
-/// Full convergence study of CASES §1 (run with `--ignored`): prints the table and asserts
-/// the goals E ≤ 0.5 % at Δx = 1/400 and order ≥ 0.6.
-#[test]
-#[ignore = "validation run: several minutes"]
-fn muscl_hllc_convergence_table() {
+/// E at Δx = 1/100 … 1/800 for `flux` under Lagrangian and Eulerian transport, printed with
+/// the observed orders; asserts E(1/400) ≤ `goal` and, if given, every order ≥ `min_order`.
+fn convergence_table(flux: &str, name: &str, goal: f64, min_order: Option<f64>) {
     for transport in ["lagrangian", "eulerian"] {
-        let t = format!("scheme.transport={transport}");
+        let (f, t) = (format!("scheme.flux={flux}"), format!("scheme.transport={transport}"));
         let errors: Vec<f64> = [100.0, 200.0, 400.0, 800.0]
             .iter()
-            .map(|n| l1_error(1.0 / n, &[&t]))
+            .map(|n| l1_error(1.0 / n, &[&f, &t]))
             .collect();
         println!(
-            "MUSCL-HLLC {transport}: E = {:?} %",
+            "{name} {transport}: E = {:?} %",
             errors
                 .iter()
                 .map(|e| (e * 1e5).round() / 1e3)
                 .collect::<Vec<_>>()
         );
         for w in errors.windows(2) {
-            println!("  order {:.2}", order(w[0], w[1]));
-            assert!(order(w[0], w[1]) >= 0.6);
+            let p = order(w[0], w[1]);
+            println!("  order {p:.2}");
+            if let Some(min) = min_order {
+                assert!(p >= min, "{transport}: order {p:.2} < {min}");
+            }
         }
         assert!(
-            errors[2] <= 0.005,
+            errors[2] <= goal,
             "{transport}: E(1/400) = {:.3}%",
             errors[2] * 100.0
         );
     }
 }
 
+/// CASES §1 for MUSCL-HLLC (run with `--ignored`): E ≤ 0.5 % at Δx = 1/400, order ≥ 0.6.
+#[test]
+#[ignore = "validation run: several minutes"]
+fn muscl_hllc_convergence_table() {
+    convergence_table("hllc", "MUSCL-HLLC", 0.005, Some(0.6));
+}
+
 /// CASES §1 for γ-SPH-ALE (run with `--ignored`): goal E ≤ 1 % at Δx = 1/400.
 #[test]
 #[ignore = "validation run: several minutes"]
 fn gamma_sph_ale_convergence_table() {
-    for transport in ["lagrangian", "eulerian"] {
-        let t = format!("scheme.transport={transport}");
-        let errors: Vec<f64> = [100.0, 200.0, 400.0, 800.0]
-            .iter()
-            .map(|n| l1_error(1.0 / n, &["scheme.flux=gamma", &t]))
-            .collect();
-        println!(
-            "γ-SPH-ALE {transport}: E = {:?} %",
-            errors
-                .iter()
-                .map(|e| (e * 1e5).round() / 1e3)
-                .collect::<Vec<_>>()
-        );
-        for w in errors.windows(2) {
-            println!("  order {:.2}", order(w[0], w[1]));
-        }
-        assert!(
-            errors[2] <= 0.01,
-            "{transport}: E(1/400) = {:.3}%",
-            errors[2] * 100.0
-        );
-    }
+    convergence_table("gamma", "γ-SPH-ALE", 0.01, None);
 }

@@ -2,6 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sphale_core::case::{AnySimulation, Case};
+use sphale_core::monitor::Monitor;
 use sphale_core::output::OutputFile;
 use sphale_core::simulation::Simulation;
 use sphale_core::with_simulation;
@@ -83,8 +84,8 @@ pub fn run(
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
     let code = match &mut sim {
-        AnySimulation::D2(s) => drive(&case, s, &mut file, &interrupted, quiet),
-        AnySimulation::D3(s) => drive(&case, s, &mut file, &interrupted, quiet),
+        AnySimulation::D2(s) => drive(&case, s, &dir, &mut file, &interrupted, quiet),
+        AnySimulation::D3(s) => drive(&case, s, &dir, &mut file, &interrupted, quiet),
     };
     eprintln!(
         "output: {} (ParaView: {})",
@@ -110,6 +111,7 @@ fn progress_bar(quiet: bool) -> ProgressBar {
 fn drive<const D: usize>(
     case: &Case,
     sim: &mut Simulation<D>,
+    dir: &Path,
     file: &mut OutputFile,
     interrupted: &AtomicBool,
     quiet: bool,
@@ -127,6 +129,14 @@ fn drive<const D: usize>(
     if let Err(e) = file.write(sim, &start) {
         return fail(OUTPUT_FAILED, &e);
     }
+    let mut monitor = match &case.spec.monitor {
+        Some(spec) => match Monitor::create(&dir.join(format!("{}.monitor.csv", case.name)), spec, sim) {
+            Ok(m) => Some(m),
+            Err(e) => return fail(OUTPUT_FAILED, &e),
+        },
+        None => None,
+    };
+    let mut monitor_error = None;
     let bar = progress_bar(quiet);
     let clock = Instant::now();
     let mut last_output = 0.0;
@@ -142,8 +152,18 @@ fn drive<const D: usize>(
                 report.dt,
                 s.step as f64 * n as f64 / elapsed
             ));
+            if let Some(m) = monitor.as_mut()
+                && let Err(e) = m.sample(s)
+            {
+                monitor_error = Some(e);
+                return false;
+            }
             !interrupted.load(Ordering::SeqCst)
         });
+        if let Some(e) = monitor_error.take() {
+            bar.abandon();
+            return fail(OUTPUT_FAILED, &e);
+        }
         match result {
             Ok(reached) => {
                 let d = sim.diagnostics();
@@ -175,6 +195,9 @@ fn drive<const D: usize>(
     }
     bar.finish_and_clear();
     summary(sim, &start, clock.elapsed().as_secs_f64());
+    if let Some(m) = &monitor {
+        eprintln!("monitor: {}", m.path().display());
+    }
     code
 }
 

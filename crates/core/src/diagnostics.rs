@@ -1,10 +1,11 @@
-//! Conserved totals and extremes, summed in a fixed order so that they do not depend on the
-//! thread count.
+//! Conserved totals, extremes and the shape of the particle cloud, summed in a fixed order so
+//! that they do not depend on the thread count.
 
-use crate::Vector;
+use crate::renormalisation::symmetric_eigen;
+use crate::{Matrix, Vector};
 use rayon::prelude::*;
 
-/// Totals at one instant (SCHEME §6, §10.6).
+/// Totals at one instant (SCHEME §6, §10.6) and the shape measures of CASES §2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diagnostics<const D: usize> {
     /// Time.
@@ -23,6 +24,93 @@ pub struct Diagnostics<const D: usize> {
     pub rho_min: f64,
     /// max ρ.
     pub rho_max: f64,
+    /// Σ m (x − x_c) × v about the centre of mass x_c; in 2D only the z component is non-zero.
+    pub angular_momentum: [f64; 3],
+    /// Largest particle distance from the centre of mass (the arm length of a rotating patch).
+    pub r_max: f64,
+    /// √(λ_max/λ_min) of the mass second-moment tensor about x_c: 1 for a square or a disc,
+    /// the ratio of the principal semi-axes for an ellipse.
+    pub aspect_ratio: f64,
+}
+
+impl<const D: usize> Diagnostics<D> {
+    /// The table columns in order (time and step excepted): name and values, one value for a
+    /// scalar, d for momentum, 1 (2D) or 3 (3D) for the angular momentum.
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let angular = if D == 2 {
+            vec![self.angular_momentum[2]]
+        } else {
+            self.angular_momentum.to_vec()
+        };
+        vec![
+            ("mass", vec![self.mass]),
+            ("momentum", self.momentum.iter().copied().collect()),
+            ("kinetic_energy", vec![self.kinetic]),
+            ("energy", vec![self.energy]),
+            ("rho_min", vec![self.rho_min]),
+            ("rho_max", vec![self.rho_max]),
+            ("angular_momentum", angular),
+            ("r_max", vec![self.r_max]),
+            ("aspect_ratio", vec![self.aspect_ratio]),
+        ]
+    }
+}
+
+/// The mechanical part of [`Diagnostics`], from positions, velocities and masses alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape<const D: usize> {
+    /// Σ m.
+    pub mass: f64,
+    /// Σ m v.
+    pub momentum: Vector<D>,
+    /// Σ ½ m |v|².
+    pub kinetic: f64,
+    /// See [`Diagnostics::angular_momentum`].
+    pub angular_momentum: [f64; 3],
+    /// See [`Diagnostics::r_max`].
+    pub r_max: f64,
+    /// See [`Diagnostics::aspect_ratio`].
+    pub aspect_ratio: f64,
+}
+
+impl<const D: usize> Shape<D> {
+    /// The mechanical totals of particles at `x` with velocities `v` and masses `m`.
+    /// The shape measures are plain sums about the centre of mass: in a periodic domain they
+    /// describe the unwrapped coordinates, which is only meaningful for a compact body.
+    pub fn of(x: &[Vector<D>], v: &[Vector<D>], m: &[f64]) -> Shape<D> {
+        let n = x.len();
+        let mass = deterministic_sum(n, |i| m[i]);
+        let first = |f: &(dyn Fn(usize) -> Vector<D> + Sync)| {
+            Vector::<D>::from_fn(|a, _| deterministic_sum(n, |i| f(i)[a]))
+        };
+        let momentum = first(&|i| m[i] * v[i]);
+        let centre = first(&|i| m[i] * x[i]) / mass.max(f64::MIN_POSITIVE);
+        let arm = |i: usize| x[i] - centre;
+        let moment = |a: usize, b: usize| deterministic_sum(n, |i| m[i] * arm(i)[a] * arm(i)[b]);
+        let second = Matrix::<D>::from_fn(|a, b| moment(a, b));
+        let eigen = symmetric_eigen(&second).0;
+        let aspect_ratio = (eigen[D - 1] / eigen[0]).sqrt();
+        let cross = |c: usize| -> f64 {
+            // Component c of r × v, written for the 2D (c = 2 only) and 3D cases alike.
+            let (a, b) = ((c + 1) % 3, (c + 2) % 3);
+            if a >= D || b >= D {
+                return 0.0;
+            }
+            deterministic_sum(n, |i| m[i] * (arm(i)[a] * v[i][b] - arm(i)[b] * v[i][a]))
+        };
+        let r_max = x
+            .par_iter()
+            .map(|xi| (xi - centre).norm())
+            .reduce(|| 0.0, f64::max);
+        Shape {
+            mass,
+            momentum,
+            kinetic: deterministic_sum(n, |i| 0.5 * m[i] * v[i].norm_squared()),
+            angular_momentum: [cross(0), cross(1), cross(2)],
+            r_max,
+            aspect_ratio: if aspect_ratio.is_finite() { aspect_ratio } else { f64::NAN },
+        }
+    }
 }
 
 /// Σ_{i<n} f(i) over fixed chunks combined in order: the same bits for any thread count.
@@ -33,4 +121,51 @@ pub fn deterministic_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
         .map(|c| (c * CHUNK..((c + 1) * CHUNK).min(n)).map(&f).sum())
         .collect();
     partial.iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lattice rectangle of `nx × ny` unit-mass particles centred at `centre`, rotating
+    /// rigidly with v = ω ẑ × (x − centre) → (−ω y, ω x).
+    fn rectangle(nx: usize, ny: usize, centre: Vector<2>, omega: f64) -> Shape<2> {
+        let mut x = Vec::new();
+        for i in 0..nx {
+            for j in 0..ny {
+                let r = Vector::<2>::new(i as f64 - 0.5 * (nx - 1) as f64, j as f64 - 0.5 * (ny - 1) as f64);
+                x.push(centre + r);
+            }
+        }
+        let v: Vec<_> = x
+            .iter()
+            .map(|xi| {
+                let r = xi - centre;
+                Vector::<2>::new(-omega * r[1], omega * r[0])
+            })
+            .collect();
+        Shape::of(&x, &v, &vec![1.0; x.len()])
+    }
+
+    #[test]
+    fn rigid_rotation_of_a_rectangle() {
+        let (nx, ny, omega) = (40, 20, 0.7);
+        let s = rectangle(nx, ny, Vector::<2>::new(3.0, -1.0), omega);
+        // Σ r² over a centred lattice of n points with unit spacing is n (n² − 1)/12 per axis.
+        let sum_sq = |n: usize, other: usize| (n * (n * n - 1)) as f64 / 12.0 * other as f64;
+        let (ixx, iyy) = (sum_sq(nx, ny), sum_sq(ny, nx));
+        assert!((s.angular_momentum[2] - omega * (ixx + iyy)).abs() < 1e-9 * (ixx + iyy));
+        assert_eq!(s.angular_momentum[..2], [0.0, 0.0]);
+        assert!((s.aspect_ratio - (ixx / iyy).sqrt()).abs() < 1e-12);
+        let corner = 0.5 * (((nx - 1) * (nx - 1) + (ny - 1) * (ny - 1)) as f64).sqrt();
+        assert!((s.r_max - corner).abs() < 1e-12);
+        assert!(s.momentum.norm() < 1e-9);
+        assert!((s.kinetic - 0.5 * omega * omega * (ixx + iyy)).abs() < 1e-9 * ixx);
+    }
+
+    #[test]
+    fn a_square_has_aspect_ratio_one() {
+        let s = rectangle(16, 16, Vector::<2>::zeros(), 1.0);
+        assert!((s.aspect_ratio - 1.0).abs() < 1e-12);
+    }
 }

@@ -4,7 +4,8 @@
 //! - root attributes `case_toml` (resolved case text), `case_name`, `dimension`, `version`;
 //! - `/output/NNNNNN` per output time, attributes `time`, `step`, datasets `x` (N×d), `v` (N×d),
 //!   `rho`, `p`, `omega`, `m`, `id`, `kind`, rows in ascending id;
-//! - `/diagnostics/{time, step, mass, momentum (n×d), kinetic_energy, energy, rho_min, rho_max}`.
+//! - `/diagnostics/{time, step, mass, momentum (n×d), kinetic_energy, energy, rho_min, rho_max,
+//!   angular_momentum (n in 2D, n×3 in 3D), r_max, aspect_ratio}`, one row per output.
 //!
 //! The file is flushed after every output, so a run that stops early leaves every completed
 //! output readable.
@@ -30,12 +31,7 @@ pub struct OutputError {
 struct Row {
     time: f64,
     step: u64,
-    mass: f64,
-    momentum: Vec<f64>,
-    kinetic: f64,
-    energy: f64,
-    rho_min: f64,
-    rho_max: f64,
+    columns: Vec<(&'static str, Vec<f64>)>,
 }
 
 /// An open run file.
@@ -179,12 +175,7 @@ impl OutputFile {
         self.rows.push(Row {
             time: d.time,
             step: d.step,
-            mass: d.mass,
-            momentum: d.momentum.iter().copied().collect(),
-            kinetic: d.kinetic,
-            energy: d.energy,
-            rho_min: d.rho_min,
-            rho_max: d.rho_max,
+            columns: d.columns(),
         });
         self.write_diagnostics()?;
         self.file.flush()
@@ -192,35 +183,33 @@ impl OutputFile {
 
     fn write_diagnostics(&self) -> hdf5::Result<()> {
         let g = self.file.group("diagnostics")?;
-        let column = |name: &str, f: &dyn Fn(&Row) -> f64| -> hdf5::Result<()> {
+        let replace = |name: &str| -> hdf5::Result<()> {
             if g.link_exists(name) {
                 g.unlink(name)?;
             }
-            let data = Array1::from_iter(self.rows.iter().map(f));
-            g.new_dataset_builder()
-                .with_data(&data)
-                .create(name)
-                .map(|_| ())
+            Ok(())
         };
-        column("time", &|r| r.time)?;
-        column("mass", &|r| r.mass)?;
-        column("kinetic_energy", &|r| r.kinetic)?;
-        column("energy", &|r| r.energy)?;
-        column("rho_min", &|r| r.rho_min)?;
-        column("rho_max", &|r| r.rho_max)?;
-        for name in ["step", "momentum"] {
-            if g.link_exists(name) {
-                g.unlink(name)?;
-            }
-        }
+        let n = self.rows.len();
+        replace("time")?;
+        let times = Array1::from_iter(self.rows.iter().map(|r| r.time));
+        g.new_dataset_builder().with_data(&times).create("time")?;
+        replace("step")?;
         let steps = Array1::from_iter(self.rows.iter().map(|r| r.step));
         g.new_dataset_builder().with_data(&steps).create("step")?;
-        let momentum = Array2::from_shape_fn((self.rows.len(), self.dimension), |(k, a)| {
-            self.rows[k].momentum[a]
-        });
-        g.new_dataset_builder()
-            .with_data(&momentum)
-            .create("momentum")?;
+        let Some(first) = self.rows.first() else {
+            return Ok(());
+        };
+        for (c, (name, values)) in first.columns.iter().enumerate() {
+            replace(name)?;
+            if values.len() == 1 {
+                let data = Array1::from_iter(self.rows.iter().map(|r| r.columns[c].1[0]));
+                g.new_dataset_builder().with_data(&data).create(*name)?;
+            } else {
+                let data =
+                    Array2::from_shape_fn((n, values.len()), |(k, a)| self.rows[k].columns[c].1[a]);
+                g.new_dataset_builder().with_data(&data).create(*name)?;
+            }
+        }
         Ok(())
     }
 

@@ -1,7 +1,7 @@
 //! A running simulation: particles, clock, the monomorphised scheme behind one trait object
 //! (called once per stage, never per pair), time-step control and instability detection.
 
-use crate::diagnostics::{Diagnostics, deterministic_sum};
+use crate::diagnostics::{Diagnostics, Shape, deterministic_sum};
 use crate::eos::EquationOfState;
 use crate::flux::NumericalFlux;
 use crate::integrate::{Integrator, Rates, State};
@@ -467,16 +467,15 @@ impl<const D: usize> Simulation<D> {
         (0..nl.len()).map(|i| nl.count(i)).collect()
     }
 
-    /// Conserved totals and extremes at the current time (SCHEME §6, §10.6).
+    /// Conserved totals, extremes and shape measures at the current time (SCHEME §6, §10.6).
     pub fn diagnostics(&self) -> Diagnostics<D> {
         let p = &self.particles;
         let g = self.engine.gravity().unwrap_or_else(Vector::<D>::zeros);
         let n = p.len();
-        let mass = deterministic_sum(n, |i| p.mass(i));
-        let momentum = Vector::<D>::from_fn(|a, _| deterministic_sum(n, |i| p.mass(i) * p.v[i][a]));
-        let kinetic = deterministic_sum(n, |i| 0.5 * p.mass(i) * p.v[i].norm_squared());
-        let internal = deterministic_sum(n, |i| p.mass(i) * self.engine.specific_energy(p.rho[i]));
-        let potential = deterministic_sum(n, |i| -p.mass(i) * g.dot(&p.x[i]));
+        let m: Vec<f64> = (0..n).into_par_iter().map(|i| p.mass(i)).collect();
+        let shape = Shape::of(&p.x, &p.v, &m);
+        let internal = deterministic_sum(n, |i| m[i] * self.engine.specific_energy(p.rho[i]));
+        let potential = deterministic_sum(n, |i| -m[i] * g.dot(&p.x[i]));
         let (rho_min, rho_max) = p
             .rho
             .par_iter()
@@ -491,12 +490,15 @@ impl<const D: usize> Simulation<D> {
         Diagnostics {
             time: self.time,
             step: self.step,
-            mass,
-            momentum,
-            kinetic,
-            energy: kinetic + internal + potential,
+            mass: shape.mass,
+            momentum: shape.momentum,
+            kinetic: shape.kinetic,
+            energy: shape.kinetic + internal + potential,
             rho_min,
             rho_max,
+            angular_momentum: shape.angular_momentum,
+            r_max: shape.r_max,
+            aspect_ratio: shape.aspect_ratio,
         }
     }
 }

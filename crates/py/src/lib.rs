@@ -494,20 +494,22 @@ impl PySimulation {
         )
     }
 
-    /// Totals and extremes: time, step, mass, momentum (d,), kinetic_energy, energy,
-    /// rho_min, rho_max.
+    /// Totals, extremes and shape: time, step, mass, momentum (d,), kinetic_energy, energy,
+    /// rho_min, rho_max, angular_momentum (scalar in 2D, (3,) in 3D; about the centre of
+    /// mass), r_max, aspect_ratio.
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);
         with_simulation!(&self.sim, s => {
             let d = s.diagnostics();
             out.set_item("time", d.time)?;
             out.set_item("step", d.step)?;
-            out.set_item("mass", d.mass)?;
-            out.set_item("momentum", PyArray1::from_vec(py, d.momentum.iter().copied().collect()))?;
-            out.set_item("kinetic_energy", d.kinetic)?;
-            out.set_item("energy", d.energy)?;
-            out.set_item("rho_min", d.rho_min)?;
-            out.set_item("rho_max", d.rho_max)?;
+            for (name, values) in d.columns() {
+                if name == "momentum" || values.len() > 1 {
+                    out.set_item(name, PyArray1::from_vec(py, values))?;
+                } else {
+                    out.set_item(name, values[0])?;
+                }
+            }
         });
         Ok(out)
     }

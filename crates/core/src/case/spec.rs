@@ -31,6 +31,21 @@ pub struct CaseSpec {
     /// Blocks of fluid particles.
     #[serde(default)]
     pub fluid: Vec<FluidSpec>,
+    /// Time series written during the run (absent: none).
+    pub monitor: Option<MonitorSpec>,
+}
+
+/// `[monitor]`: a CSV time series of the diagnostics and of probe pressures, sampled more
+/// often than the full outputs.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonitorSpec {
+    /// Time between rows; a row is written at the end of the first step at or past each
+    /// sample time, so monitoring never changes the time steps.
+    pub every: f64,
+    /// Points where the pressure is Shepard-interpolated, p = Σ ω_j p_j W_j / Σ ω_j W_j.
+    #[serde(default)]
+    pub pressure: Vec<Vec<f64>>,
 }
 
 /// `[domain]`.

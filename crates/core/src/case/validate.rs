@@ -203,6 +203,12 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         ));
     }
     c.within("scheme.alpha", sc.alpha, 0.0, 100.0, "α")?;
+    if let Some(m) = &s.monitor {
+        c.positive("monitor.every", m.every, "the monitor interval")?;
+        for (k, point) in m.pressure.iter().enumerate() {
+            c.vector(&format!("monitor.pressure.{k}"), point)?;
+        }
+    }
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
     }

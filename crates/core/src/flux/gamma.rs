@@ -4,7 +4,7 @@
 //! (the γ term, in mass and momentum fluxes) and a divergence correction of the pressure
 //! (the α term). No pairwise velocity jump enters the pressure (§11.2).
 
-use super::muscl::{Limiter, limited_slope};
+use super::muscl::{Limiter, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
 use crate::eos::EquationOfState;
@@ -86,14 +86,9 @@ impl<L: Limiter> GammaFlux<L> {
         {
             return (rho, v * rho);
         }
-        let r = rho + limited_slope::<L>(f.grad_rho[k].dot(towards), f.rho[other] - rho);
-        let g = f.grad_v[k] * towards;
-        let dv = f.v[other] - v;
-        let vr = Vector::<D>::from_fn(|a, _| v[a] + limited_slope::<L>(g[a], dv[a]));
-        if r <= 0.0 {
-            (rho, v * rho)
-        } else {
-            (r, vr * r)
+        match reconstruct_towards::<L, D>(f, k, other, towards) {
+            Some((r, vr)) => (r, vr * r),
+            None => (rho, v * rho),
         }
     }
 }

@@ -2,7 +2,7 @@
 //! with the tangential momentum upwinded by the contact, evaluated on the ray of the moving
 //! ALE interface.
 
-use super::muscl::{Limiter, limited_slope};
+use super::muscl::{Limiter, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
 use crate::eos::EquationOfState;
@@ -99,22 +99,16 @@ impl<L: Limiter> HllcFlux<L> {
         {
             return first;
         }
-        let xji = -rij;
-        let d_rho = f.rho[j] - f.rho[i];
-        let rho_l = f.rho[i] + limited_slope::<L>(f.grad_rho[i].dot(&xji), d_rho);
-        let rho_r = f.rho[j] + limited_slope::<L>(f.grad_rho[j].dot(rij), -d_rho);
-        if rho_l <= 0.0 || rho_r <= 0.0 {
-            return first;
+        match (
+            reconstruct_towards::<L, D>(f, i, j, &-rij),
+            reconstruct_towards::<L, D>(f, j, i, rij),
+        ) {
+            (Some((rho_l, vl)), Some((rho_r, vr))) => (
+                RiemannState { rho: rho_l, v: vl },
+                RiemannState { rho: rho_r, v: vr },
+            ),
+            _ => first,
         }
-        let gi = f.grad_v[i] * xji;
-        let gj = f.grad_v[j] * rij;
-        let dv = f.v[j] - f.v[i];
-        let vl = Vector::<D>::from_fn(|a, _| f.v[i][a] + limited_slope::<L>(gi[a], dv[a]));
-        let vr = Vector::<D>::from_fn(|a, _| f.v[j][a] + limited_slope::<L>(gj[a], -dv[a]));
-        (
-            RiemannState { rho: rho_l, v: vl },
-            RiemannState { rho: rho_r, v: vr },
-        )
     }
 }
 

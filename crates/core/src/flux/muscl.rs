@@ -1,5 +1,8 @@
 //! MUSCL reconstruction of primitive variables at the pair midpoint (SCHEME §3.2).
 
+use crate::Vector;
+use crate::fields::Fields;
+
 /// A slope limiter L(a, b) (zero when ab ≤ 0); `FirstOrder` switches reconstruction off.
 pub trait Limiter: Copy + Send + Sync + 'static {
     /// Name in case files.
@@ -65,6 +68,27 @@ impl Limiter for VanLeer {
 #[inline]
 pub fn limited_slope<L: Limiter>(projected: f64, delta: f64) -> f64 {
     0.5 * L::limit(2.0 * projected - delta, delta)
+}
+
+/// (ρ, v) of particle `k` reconstructed towards the midpoint of its pair with `other`, where
+/// `towards` = x_other − x_k; `None` where the reconstructed density is not positive (the
+/// caller then falls back to first order). Shared by the Riemann states of MUSCL-HLLC and the
+/// upwind-MUSCL transported values of γ-SPH-ALE.
+#[inline]
+pub fn reconstruct_towards<L: Limiter, const D: usize>(
+    f: &Fields<D>,
+    k: usize,
+    other: usize,
+    towards: &Vector<D>,
+) -> Option<(f64, Vector<D>)> {
+    let rho = f.rho[k] + limited_slope::<L>(f.grad_rho[k].dot(towards), f.rho[other] - f.rho[k]);
+    if rho <= 0.0 {
+        return None;
+    }
+    let g = f.grad_v[k] * towards;
+    let dv = f.v[other] - f.v[k];
+    let v = Vector::<D>::from_fn(|a, _| f.v[k][a] + limited_slope::<L>(g[a], dv[a]));
+    Some((rho, v))
 }
 
 #[cfg(test)]

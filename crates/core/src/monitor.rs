@@ -1,0 +1,106 @@
+//! Time series written while a run goes: the diagnostics and the probe pressures of the
+//! case's `[monitor]` table, one CSV row per sample time.
+//!
+//! Rows are taken at the end of the first step at or past each sample time rather than by
+//! shortening steps, so switching monitoring on never changes the solution. Each row is
+//! flushed, so a run that stops early keeps every row written.
+
+use crate::Vector;
+use crate::case::spec::MonitorSpec;
+use crate::simulation::Simulation;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A monitor file could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {source}")]
+pub struct MonitorError {
+    /// The file concerned.
+    pub path: String,
+    /// What failed.
+    pub source: std::io::Error,
+}
+
+/// An open monitor series.
+pub struct Monitor<const D: usize> {
+    out: BufWriter<File>,
+    path: PathBuf,
+    every: f64,
+    next: f64,
+    points: Vec<Vector<D>>,
+}
+
+impl<const D: usize> Monitor<D> {
+    /// Creates (truncates) `path`, writes the header and the row of the current state.
+    pub fn create(
+        path: &Path,
+        spec: &MonitorSpec,
+        sim: &Simulation<D>,
+    ) -> Result<Self, MonitorError> {
+        let err = |source| MonitorError {
+            path: path.display().to_string(),
+            source,
+        };
+        let out = BufWriter::new(File::create(path).map_err(err)?);
+        let mut monitor = Self {
+            out,
+            path: path.to_path_buf(),
+            every: spec.every,
+            next: sim.time,
+            points: spec
+                .pressure
+                .iter()
+                .map(|p| Vector::<D>::from_column_slice(p))
+                .collect(),
+        };
+        monitor.header(sim).map_err(err)?;
+        monitor.sample(sim)?;
+        Ok(monitor)
+    }
+
+    /// Path of the CSV file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn header(&mut self, sim: &Simulation<D>) -> std::io::Result<()> {
+        let axes = ["x", "y", "z"];
+        let mut names = vec!["time".to_string(), "step".to_string()];
+        for (name, values) in sim.diagnostics().columns() {
+            match values.len() {
+                1 => names.push(name.to_string()),
+                n => names.extend(axes[..n].iter().map(|a| format!("{name}_{a}"))),
+            }
+        }
+        names.extend((0..self.points.len()).map(|k| format!("p_{k}")));
+        writeln!(self.out, "{}", names.join(","))
+    }
+
+    /// Writes a row if the simulation has reached the next sample time.
+    pub fn sample(&mut self, sim: &Simulation<D>) -> Result<(), MonitorError> {
+        // A relative tolerance so that a step landing a rounding error short of the sample
+        // time (e.g. at an output time equal to it) still counts.
+        if sim.time < self.next - 1e-9 * self.every {
+            return Ok(());
+        }
+        while self.next <= sim.time + 1e-9 * self.every {
+            self.next += self.every;
+        }
+        self.row(sim).map_err(|source| MonitorError {
+            path: self.path.display().to_string(),
+            source,
+        })
+    }
+
+    fn row(&mut self, sim: &Simulation<D>) -> std::io::Result<()> {
+        let d = sim.diagnostics();
+        let mut row = vec![format!("{:e}", d.time), d.step.to_string()];
+        for (_, values) in d.columns() {
+            row.extend(values.iter().map(|v| format!("{v:e}")));
+        }
+        row.extend(sim.probe_pressure(&self.points).iter().map(|v| format!("{v:e}")));
+        writeln!(self.out, "{}", row.join(","))?;
+        self.out.flush()
+    }
+}

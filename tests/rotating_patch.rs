@@ -1,0 +1,139 @@
+//! Colagrossi's rotating square patch (CASES §2). The default run checks, at a coarse
+//! L/Δx = 25 to tω = 0.5, the low-Mach behaviour of γ-SPH-ALE against MUSCL-HLLC; the
+//! `--ignored` test checks the goals at L/Δx = 100, M = 0.1 to tω = 2 (minutes). The whole
+//! study (both fluxes, M = 0.1 and 0.01, L/Δx = 50–200) is `scripts/rotating_patch_study.sh`.
+
+mod common;
+
+use common::{build_2d, load};
+use sphale_core::Vector;
+
+/// What the tests compare: kinetic-energy loss, arm-length growth, mean centre pressure over
+/// the run, and the closest pair among bulk particles in units of Δx.
+struct Patch {
+    ke_loss: f64,
+    arm_growth: f64,
+    centre_pressure: f64,
+    closest_bulk_pair: f64,
+}
+
+/// Runs the patch with `flux` at Mach number `mach` and L/Δx = `res` to tω = `end`, sampling
+/// the Shepard centre pressure (in units of ρ0 ω² L²) after every step.
+fn patch(flux: &str, mach: f64, res: f64, end: f64) -> Patch {
+    let overrides = [
+        format!("scheme.flux={flux}"),
+        format!("eos.c0={}", 1.0 / mach),
+        format!("resolution.dx={}", 1.0 / res),
+        format!("time.end={end}"),
+    ];
+    let mut sim = build_2d(&load("rotating_patch.toml", &overrides), 2);
+    let start = sim.diagnostics();
+    let centre = [Vector::<2>::zeros()];
+    let (mut sum, mut weight) = (0.0, 0.0);
+    let mut last = 0.0;
+    sim.advance_to(end, |s, report| {
+        // Time-weighted mean, so that small and large steps count alike.
+        sum += s.probe_pressure(&centre)[0] / 1000.0 * report.dt;
+        weight += report.dt;
+        last = s.time;
+        true
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!((last - end).abs() < 1e-12);
+    let finish = sim.diagnostics();
+    assert!((finish.mass - start.mass).abs() <= 1e-12 * start.mass);
+    Patch {
+        ke_loss: 1.0 - finish.kinetic / start.kinetic,
+        arm_growth: finish.r_max - start.r_max,
+        centre_pressure: sum / weight,
+        closest_bulk_pair: closest_bulk_pair(&sim, 1.0 / res),
+    }
+}
+
+/// Smallest distance / Δx from a bulk particle (one with at least 90 % of the largest
+/// neighbour count, i.e. away from the free surface) to any other particle: a clump shows as
+/// a pair much closer than the lattice spacing (CASES §2: none below 0.5 Δx).
+fn closest_bulk_pair(sim: &sphale_core::simulation::Simulation<2>, dx: f64) -> f64 {
+    let counts = sim.neighbour_counts();
+    let full = counts.iter().copied().max().unwrap_or(0) as f64;
+    let x = &sim.particles.x;
+    let mut best = f64::INFINITY;
+    for (i, xi) in x.iter().enumerate() {
+        if (counts[i] as f64) < 0.9 * full {
+            continue;
+        }
+        for (j, xj) in x.iter().enumerate() {
+            if i != j {
+                best = best.min((xi - xj).norm());
+            }
+        }
+    }
+    best / dx
+}
+
+/// p(0, 0, 0) of the Fourier-series initial pressure, in units of ρ0 ω² L² (CASES §2).
+const P0: f64 = -0.147343;
+
+#[test]
+fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {
+    let run = |flux, mach| patch(flux, mach, 25.0, 0.5);
+    let gamma = [run("gamma", 0.1), run("gamma", 0.01)];
+    let hllc = [run("hllc", 0.1), run("hllc", 0.01)];
+    for (name, p) in [("γ M=0.1", &gamma[0]), ("γ M=0.01", &gamma[1]), ("HLLC M=0.1", &hllc[0]), ("HLLC M=0.01", &hllc[1])] {
+        eprintln!(
+            "{name}: KE loss {:.3} %, r_max growth {:.4}, mean centre pressure {:.4}, closest bulk pair {:.2} Δx",
+            100.0 * p.ke_loss,
+            p.arm_growth,
+            p.centre_pressure,
+            p.closest_bulk_pair
+        );
+    }
+    // γ-SPH-ALE: the same answer at both Mach numbers (CASES §2: within 2 %), little loss.
+    let [fast, slow] = &gamma;
+    assert!(
+        (slow.arm_growth - fast.arm_growth).abs() < 0.02 * fast.arm_growth.max(0.02) + 2e-3,
+        "arm growth {} vs {}",
+        slow.arm_growth,
+        fast.arm_growth
+    );
+    assert!((slow.centre_pressure - fast.centre_pressure).abs() < 0.02 * P0.abs());
+    // Against the prototype at L/Δx = 40 (−0.142 over tω ∈ [0, 0.5]), 3 % of |p(0, 0, 0)|
+    // allowing for the coarser lattice.
+    assert!((fast.centre_pressure + 0.142).abs() < 0.03 * P0.abs(), "{}", fast.centre_pressure);
+    for p in &gamma {
+        // Bounded energy: below 1 % lost, at most 0.1 % gained (at M = 0.01 the transported
+        // values can produce a little energy, SCHEME §12 F6).
+        assert!(p.ke_loss > -0.001 && p.ke_loss < 0.01, "γ KE loss {}", p.ke_loss);
+        assert!(p.arm_growth > 0.02, "the corners must stretch: {}", p.arm_growth);
+        assert!(p.closest_bulk_pair > 0.5, "clump: {} Δx", p.closest_bulk_pair);
+    }
+    // MUSCL-HLLC at M = 0.01: the O(1/M) dissipation freezes the strain (SCHEME §12 F10).
+    assert!(
+        hllc[1].arm_growth < 0.5 * slow.arm_growth,
+        "HLLC arms {} vs γ {}",
+        hllc[1].arm_growth,
+        slow.arm_growth
+    );
+    // At M = 0.1 it dissipates far more kinetic energy than γ-SPH-ALE.
+    assert!(hllc[0].ke_loss > 3.0 * fast.ke_loss, "HLLC {} vs γ {}", hllc[0].ke_loss, fast.ke_loss);
+}
+
+/// CASES §2 goals for γ-SPH-ALE at L/Δx = 100, M = 0.1, to tω = 2 (run with `--ignored`,
+/// about 5 minutes on 2 cores): KE loss below 0.5 %, no clumps, arms stretched to the
+/// prototype's length (r_max 1.47 at L/Δx = 40) within 5 %.
+#[test]
+#[ignore = "validation run: minutes"]
+fn gamma_sph_ale_goals_at_l100() {
+    let r_max0 = 0.5 * 2f64.sqrt() * (1.0 - 0.01);
+    let p = patch("gamma", 0.1, 100.0, 2.0);
+    let r_max = r_max0 + p.arm_growth;
+    eprintln!(
+        "γ L/Δx=100 M=0.1: KE loss {:.3} %, r_max {:.3}, closest bulk pair {:.2} Δx",
+        100.0 * p.ke_loss,
+        r_max,
+        p.closest_bulk_pair
+    );
+    assert!(p.ke_loss > 0.0 && p.ke_loss < 0.005, "KE loss {:.3} %", 100.0 * p.ke_loss);
+    assert!(p.closest_bulk_pair > 0.5, "clump: {} Δx", p.closest_bulk_pair);
+    assert!((r_max - 1.47).abs() < 0.05 * 1.47, "r_max {r_max}");
+}
