@@ -239,12 +239,31 @@ fn run_writes_the_documented_layout() {
 fn monitor_writes_a_time_series() {
     let text = format!("{GOOD}[monitor]\nevery = 0.005\npressure = [[0.25, 0.5], [0.75, 0.5]]\n");
     let (output, _, out) = run_text("monitor", &text, &[]);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    for column in ["time", "step", "mass", "momentum_x", "momentum_y", "kinetic_energy", "angular_momentum", "r_max", "aspect_ratio", "p_0", "p_1"] {
-        assert!(header.contains(&column), "column {column} missing from {header:?}");
+    for column in [
+        "time",
+        "step",
+        "mass",
+        "momentum_x",
+        "momentum_y",
+        "kinetic_energy",
+        "angular_momentum",
+        "r_max",
+        "aspect_ratio",
+        "p_0",
+        "p_1",
+    ] {
+        assert!(
+            header.contains(&column),
+            "column {column} missing from {header:?}"
+        );
     }
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
@@ -255,12 +274,19 @@ fn monitor_writes_a_time_series() {
     assert_eq!(rows[0][col("time")], 0.0);
     for (k, row) in rows.iter().enumerate().skip(1) {
         let t = row[col("time")];
-        assert!(t >= 0.005 * k as f64 - 1e-12 && t < 0.005 * k as f64 + 0.005, "row {k}: t = {t}");
+        assert!(
+            t >= 0.005 * k as f64 - 1e-12 && t < 0.005 * k as f64 + 0.005,
+            "row {k}: t = {t}"
+        );
         assert!(row.iter().all(|v| v.is_finite()));
     }
     // The probes start in the two halves of the initial density jump (1010 left, 1000 right):
     // the Tait pressure is higher on the left.
-    assert!(rows[0][col("p_0")] > rows[0][col("p_1")] + 1.0, "{:?}", rows[0]);
+    assert!(
+        rows[0][col("p_0")] > rows[0][col("p_1")] + 1.0,
+        "{:?}",
+        rows[0]
+    );
     let mass = col("mass");
     assert!((rows[4][mass] - rows[0][mass]).abs() <= 1e-12 * rows[0][mass]);
 }
@@ -268,7 +294,12 @@ fn monitor_writes_a_time_series() {
 #[test]
 fn bad_monitor_is_refused() {
     let text = format!("{GOOD}[monitor]\nevery = 0.005\npressure = [[0.25]]\n");
-    assert_refused("monitor-point", &text, &[], &["monitor.pressure.0", "components"]);
+    assert_refused(
+        "monitor-point",
+        &text,
+        &[],
+        &["monitor.pressure.0", "components"],
+    );
     let text = format!("{GOOD}[monitor]\nevery = -1.0\n");
     assert_refused("monitor-every", &text, &[], &["monitor.every", "positive"]);
 }

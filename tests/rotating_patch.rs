@@ -79,7 +79,12 @@ fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {
     let run = |flux, mach| patch(flux, mach, 25.0, 0.5);
     let gamma = [run("gamma", 0.1), run("gamma", 0.01)];
     let hllc = [run("hllc", 0.1), run("hllc", 0.01)];
-    for (name, p) in [("γ M=0.1", &gamma[0]), ("γ M=0.01", &gamma[1]), ("HLLC M=0.1", &hllc[0]), ("HLLC M=0.01", &hllc[1])] {
+    for (name, p) in [
+        ("γ M=0.1", &gamma[0]),
+        ("γ M=0.01", &gamma[1]),
+        ("HLLC M=0.1", &hllc[0]),
+        ("HLLC M=0.01", &hllc[1]),
+    ] {
         eprintln!(
             "{name}: KE loss {:.3} %, r_max growth {:.4}, mean centre pressure {:.4}, closest bulk pair {:.2} Δx",
             100.0 * p.ke_loss,
@@ -99,13 +104,29 @@ fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {
     assert!((slow.centre_pressure - fast.centre_pressure).abs() < 0.02 * P0.abs());
     // Against the prototype at L/Δx = 40 (−0.142 over tω ∈ [0, 0.5]), 3 % of |p(0, 0, 0)|
     // allowing for the coarser lattice.
-    assert!((fast.centre_pressure + 0.142).abs() < 0.03 * P0.abs(), "{}", fast.centre_pressure);
+    assert!(
+        (fast.centre_pressure + 0.142).abs() < 0.03 * P0.abs(),
+        "{}",
+        fast.centre_pressure
+    );
     for p in &gamma {
         // Bounded energy: below 1 % lost, at most 0.1 % gained (at M = 0.01 the transported
         // values can produce a little energy, SCHEME §12 F6).
-        assert!(p.ke_loss > -0.001 && p.ke_loss < 0.01, "γ KE loss {}", p.ke_loss);
-        assert!(p.arm_growth > 0.02, "the corners must stretch: {}", p.arm_growth);
-        assert!(p.closest_bulk_pair > 0.5, "clump: {} Δx", p.closest_bulk_pair);
+        assert!(
+            p.ke_loss > -0.001 && p.ke_loss < 0.01,
+            "γ KE loss {}",
+            p.ke_loss
+        );
+        assert!(
+            p.arm_growth > 0.02,
+            "the corners must stretch: {}",
+            p.arm_growth
+        );
+        assert!(
+            p.closest_bulk_pair > 0.5,
+            "clump: {} Δx",
+            p.closest_bulk_pair
+        );
     }
     // MUSCL-HLLC at M = 0.01: the O(1/M) dissipation freezes the strain (SCHEME §12 F10).
     assert!(
@@ -115,7 +136,12 @@ fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {
         slow.arm_growth
     );
     // At M = 0.1 it dissipates far more kinetic energy than γ-SPH-ALE.
-    assert!(hllc[0].ke_loss > 3.0 * fast.ke_loss, "HLLC {} vs γ {}", hllc[0].ke_loss, fast.ke_loss);
+    assert!(
+        hllc[0].ke_loss > 3.0 * fast.ke_loss,
+        "HLLC {} vs γ {}",
+        hllc[0].ke_loss,
+        fast.ke_loss
+    );
 }
 
 /// CASES §2 goals for γ-SPH-ALE at L/Δx = 100, M = 0.1, to tω = 2 (run with `--ignored`,
@@ -133,7 +159,15 @@ fn gamma_sph_ale_goals_at_l100() {
         r_max,
         p.closest_bulk_pair
     );
-    assert!(p.ke_loss > 0.0 && p.ke_loss < 0.005, "KE loss {:.3} %", 100.0 * p.ke_loss);
-    assert!(p.closest_bulk_pair > 0.5, "clump: {} Δx", p.closest_bulk_pair);
+    assert!(
+        p.ke_loss > 0.0 && p.ke_loss < 0.005,
+        "KE loss {:.3} %",
+        100.0 * p.ke_loss
+    );
+    assert!(
+        p.closest_bulk_pair > 0.5,
+        "clump: {} Δx",
+        p.closest_bulk_pair
+    );
     assert!((r_max - 1.47).abs() < 0.05 * 1.47, "r_max {r_max}");
 }

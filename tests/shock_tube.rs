@@ -98,7 +98,10 @@ fn gamma_sph_ale_is_stable_and_converges_on_coarse_grids() {
 /// the observed orders; asserts E(1/400) ≤ `goal` and, if given, every order ≥ `min_order`.
 fn convergence_table(flux: &str, name: &str, goal: f64, min_order: Option<f64>) {
     for transport in ["lagrangian", "eulerian"] {
-        let (f, t) = (format!("scheme.flux={flux}"), format!("scheme.transport={transport}"));
+        let (f, t) = (
+            format!("scheme.flux={flux}"),
+            format!("scheme.transport={transport}"),
+        );
         let errors: Vec<f64> = [100.0, 200.0, 400.0, 800.0]
             .iter()
             .map(|n| l1_error(1.0 / n, &[&f, &t]))

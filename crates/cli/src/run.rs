@@ -130,10 +130,12 @@ fn drive<const D: usize>(
         return fail(OUTPUT_FAILED, &e);
     }
     let mut monitor = match &case.spec.monitor {
-        Some(spec) => match Monitor::create(&dir.join(format!("{}.monitor.csv", case.name)), spec, sim) {
-            Ok(m) => Some(m),
-            Err(e) => return fail(OUTPUT_FAILED, &e),
-        },
+        Some(spec) => {
+            match Monitor::create(&dir.join(format!("{}.monitor.csv", case.name)), spec, sim) {
+                Ok(m) => Some(m),
+                Err(e) => return fail(OUTPUT_FAILED, &e),
+            }
+        }
         None => None,
     };
     let mut monitor_error = None;

@@ -87,7 +87,7 @@ impl<const D: usize> Shape<D> {
         let centre = first(&|i| m[i] * x[i]) / mass.max(f64::MIN_POSITIVE);
         let arm = |i: usize| x[i] - centre;
         let moment = |a: usize, b: usize| deterministic_sum(n, |i| m[i] * arm(i)[a] * arm(i)[b]);
-        let second = Matrix::<D>::from_fn(|a, b| moment(a, b));
+        let second = Matrix::<D>::from_fn(moment);
         let eigen = symmetric_eigen(&second).0;
         let aspect_ratio = (eigen[D - 1] / eigen[0]).sqrt();
         let cross = |c: usize| -> f64 {
@@ -108,7 +108,11 @@ impl<const D: usize> Shape<D> {
             kinetic: deterministic_sum(n, |i| 0.5 * m[i] * v[i].norm_squared()),
             angular_momentum: [cross(0), cross(1), cross(2)],
             r_max,
-            aspect_ratio: if aspect_ratio.is_finite() { aspect_ratio } else { f64::NAN },
+            aspect_ratio: if aspect_ratio.is_finite() {
+                aspect_ratio
+            } else {
+                f64::NAN
+            },
         }
     }
 }
@@ -133,7 +137,10 @@ mod tests {
         let mut x = Vec::new();
         for i in 0..nx {
             for j in 0..ny {
-                let r = Vector::<2>::new(i as f64 - 0.5 * (nx - 1) as f64, j as f64 - 0.5 * (ny - 1) as f64);
+                let r = Vector::<2>::new(
+                    i as f64 - 0.5 * (nx - 1) as f64,
+                    j as f64 - 0.5 * (ny - 1) as f64,
+                );
                 x.push(centre + r);
             }
         }

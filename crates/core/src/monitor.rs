@@ -99,7 +99,11 @@ impl<const D: usize> Monitor<D> {
         for (_, values) in d.columns() {
             row.extend(values.iter().map(|v| format!("{v:e}")));
         }
-        row.extend(sim.probe_pressure(&self.points).iter().map(|v| format!("{v:e}")));
+        row.extend(
+            sim.probe_pressure(&self.points)
+                .iter()
+                .map(|v| format!("{v:e}")),
+        );
         writeln!(self.out, "{}", row.join(","))?;
         self.out.flush()
     }
