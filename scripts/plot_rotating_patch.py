@@ -60,6 +60,11 @@ class Run:
     def centre(self):
         return self.series["p_0"] / self.scale
 
+    def smoothed_centre(self, grid, width=0.1):
+        """Centre pressure averaged over tω ± width/2 (one acoustic period L/c0 at M = 0.1,
+        ten at M = 0.01), sampled on ``grid``."""
+        return np.array([self.window(t - width / 2, t + width / 2) for t in grid])
+
     def window(self, a, b):
         m = (self.t >= a - 1e-9) & (self.t <= b + 1e-9)
         return float(np.mean(self.centre[m])) if m.any() else np.nan
@@ -111,7 +116,13 @@ def main():
     folders = sorted(f for f in args.runs.iterdir() if RUN.match(f.name) and (f / "rotating_patch.h5").exists())
     if not folders:
         raise SystemExit(f"no runs in {args.runs}: run scripts/rotating_patch_study.sh first")
-    runs = sorted((Run(f) for f in folders), key=lambda r: (r.flux, -r.mach, r.res))
+    runs = []
+    for f in folders:
+        try:
+            runs.append(Run(f))
+        except OSError as e:  # a run still writing holds a lock on its file
+            print(f"skipping {f.name}: {e}")
+    runs.sort(key=lambda r: (r.flux, -r.mach, r.res))
     args.out.mkdir(parents=True, exist_ok=True)
 
     colours = {0.1: "tab:blue", 0.01: "tab:red"}
@@ -163,6 +174,21 @@ def main():
             f"{qa[-1, 1]:.3f} | " + " | ".join(f"{r.window(a, b):.4f}" for a, b in WINDOWS) + f" | {r.closest_bulk_pair(2.0):.2f} | "
             f"{r.wall:.0f} | {r.rate:.3g} |"
         )
+    print()
+    print("Pairs differing in one parameter: max over tω ∈ [0.05, end − 0.05] of the smoothed")
+    print("centre-pressure difference / |p(0,0,0)|, and the r_max ratio at the common end time.")
+    p0 = 0.147343
+    for a in runs:
+        for b in runs:
+            same_but_mach = a.flux == b.flux and a.res == b.res and a.mach > b.mach
+            same_but_res = a.flux == b.flux and a.mach == b.mach and a.res < b.res
+            if not (same_but_mach or same_but_res):
+                continue
+            end = min(a.t[-1], b.t[-1])
+            grid = np.arange(0.05, end - 0.05 + 1e-9, 0.01)
+            dev = np.nanmax(np.abs(a.smoothed_centre(grid) - b.smoothed_centre(grid))) / p0
+            ra, rb = (np.interp(end, r.t, r.series["r_max"]) for r in (a, b))
+            print(f"  {a.label}  vs  {b.label}: centre pressure {100 * dev:.2f} %, r_max ratio {rb / ra:.4f} (tω = {end:.2f})")
     print(f"wrote {args.out / 'rotating_patch_series.png'} and {args.out / 'rotating_patch_snapshots.png'}")
 
 

@@ -146,7 +146,9 @@ fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {
 
 /// CASES §2 goals for γ-SPH-ALE at L/Δx = 100, M = 0.1, to tω = 2 (run with `--ignored`,
 /// about 5 minutes on 2 cores): KE loss below 0.5 %, no clumps, arms stretched to the
-/// prototype's length (r_max 1.47 at L/Δx = 40) within 5 %.
+/// prototype's length (r_max 1.47 at L/Δx = 40) within 5 %. It fails today (voids open from
+/// tω ≈ 1.3, KE loss 0.95 %; README, "Validation: the rotating square patch"): the goal is
+/// open and this is the test that will say when it is met.
 #[test]
 #[ignore = "validation run: minutes"]
 fn gamma_sph_ale_goals_at_l100() {

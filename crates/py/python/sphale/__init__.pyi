@@ -92,7 +92,8 @@ class Simulation:
     def kind(self) -> npt.NDArray[np.uint8]: ...
     def __len__(self) -> int: ...
     def diagnostics(self) -> dict[str, Any]:
-        """time, step, mass, momentum (d,), kinetic_energy, energy, rho_min, rho_max."""
+        """time, step, mass, momentum (d,), kinetic_energy, energy, rho_min, rho_max,
+        angular_momentum (about the centre of mass; float in 2D, (3,) in 3D), r_max, aspect_ratio."""
     def probe(self, points: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Shepard-interpolated pressure at (M, d) points; NaN away from the fluid."""
     def write(self, path: _Path) -> None:
