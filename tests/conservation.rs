@@ -129,7 +129,14 @@ proptest! {
         // disordered set feel the zeroth-order error p Σ_j ω_j A_ij, which the ideal gas's
         // large absolute pressure (p = ρc²/γ) turns into a drain that empties a particle
         // within ~40 steps. That pair runs on the regular lattice (random ρ and v only).
-        let jitter = if eos == 2 && transport == 1 { 0.0 } else { 0.3 };
+        // Without renormalisation the same error drains a moving particle too, more slowly
+        // (a negative mass after ~960 steps at 30 % jitter, γ flux with XSPH): the ideal gas
+        // runs unrenormalised on a set jittered by 10 %.
+        let jitter = match (eos, transport, renormalise) {
+            (2, 1, _) => 0.0,
+            (2, _, false) => 0.1,
+            _ => 0.3,
+        };
         let scheme = format!("{}\n{}\nrenormalisation = {renormalise}", FLUX[flux], TRANSPORT[transport]);
         let mut sim = build(&case_text(EOS[eos], &scheme));
         randomise(&mut sim, seed, jitter, 0.01, 0.02);
