@@ -304,6 +304,71 @@ fn bad_monitor_is_refused() {
     assert_refused("monitor-every", &text, &[], &["monitor.every", "positive"]);
 }
 
+#[test]
+fn bad_wall_is_refused() {
+    let open = ["--set", "domain.periodic=[false, false]"];
+    let wall = "[[wall]]\ntype = \"tank\"\nmin = [0.0, 0.0]\n";
+    let text = format!("{GOOD}{wall}max = [0.001, 1.0]\n");
+    assert_refused(
+        "wall-thin",
+        &text,
+        &open,
+        &["wall.0.max", "narrower than one spacing"],
+    );
+    let text = format!("{GOOD}{wall}max = [1.0, 1.0]\nopen = [\"z_max\"]\n");
+    assert_refused(
+        "wall-side",
+        &text,
+        &open,
+        &["wall.0.open", "does not exist"],
+    );
+    let text = format!("{GOOD}{wall}max = [1.0, 1.0]\nopen = [\"top\"]\n");
+    assert_refused("wall-name", &text, &open, &["wall", "top"]);
+    let text = format!("{GOOD}{wall}max = [1.0, 1.0]\n");
+    assert_refused("wall-periodic", &text, &[], &["wall.0", "periodic"]);
+}
+
+/// The monitor's front and height columns follow the fluid, and walls never count as fluid.
+#[test]
+fn monitor_front_and_height() {
+    let text = format!(
+        "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n"
+    );
+    let (output, _, out) = run_text(
+        "monitor-front",
+        &text,
+        &["--set", "domain.periodic=[false, false]"],
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (front, height) = (column("front_x"), column("height_0"));
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // The fluid block spans [0, 1]²: its last column of particle centres sits at 1 − Δx/2,
+    // well short of the wall block at x ≥ 1.5, and so does the top row on the line x = 0.5.
+    assert!(
+        first[front] < 1.0 && first[front] > 0.9,
+        "front {}",
+        first[front]
+    );
+    assert!(
+        first[height] < 1.0 && first[height] > 0.9,
+        "height {}",
+        first[height]
+    );
+}
+
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.
 #[test]
 fn unstable_run_stops_with_a_diagnosis_and_keeps_the_file() {

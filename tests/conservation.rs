@@ -13,6 +13,7 @@ use sphale_core::renormalisation::{OneSided, PairGradient, Symmetric};
 use sphale_core::scheme::{BodyForce, FluidScheme};
 use sphale_core::simulation::{Simulation, StepRule, TimeStepControl, engine};
 use sphale_core::transport::{Lagrangian, TransportInput, TransportVelocity};
+use sphale_core::walls::Walls;
 
 const N: usize = 12;
 const RHO0: f64 = 1000.0;
@@ -156,6 +157,7 @@ fn with_pair_gradient<A: PairGradient<2>>(seed: u64) -> Simulation<2> {
         HllcFlux::new(0.75),
         0.4,
         BodyForce::default(),
+        Walls::none(),
     );
     let mut sim = Simulation::new(
         base.particles.clone(),

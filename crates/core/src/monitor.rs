@@ -29,6 +29,8 @@ pub struct Monitor<const D: usize> {
     every: f64,
     next: f64,
     points: Vec<Vector<D>>,
+    front: Option<usize>,
+    heights: Vec<Vec<f64>>,
 }
 
 impl<const D: usize> Monitor<D> {
@@ -53,6 +55,8 @@ impl<const D: usize> Monitor<D> {
                 .iter()
                 .map(|p| Vector::<D>::from_column_slice(p))
                 .collect(),
+            front: spec.front.map(|a| a.index()),
+            heights: spec.height.clone(),
         };
         monitor.header(sim).map_err(err)?;
         monitor.sample(sim)?;
@@ -74,6 +78,8 @@ impl<const D: usize> Monitor<D> {
             }
         }
         names.extend((0..self.points.len()).map(|k| format!("p_{k}")));
+        names.extend(self.front.map(|a| format!("front_{}", axes[a])));
+        names.extend((0..self.heights.len()).map(|k| format!("height_{k}")));
         writeln!(self.out, "{}", names.join(","))
     }
 
@@ -103,6 +109,12 @@ impl<const D: usize> Monitor<D> {
             sim.probe_pressure(&self.points)
                 .iter()
                 .map(|v| format!("{v:e}")),
+        );
+        row.extend(self.front.map(|a| format!("{:e}", sim.front(a))));
+        row.extend(
+            self.heights
+                .iter()
+                .map(|x| format!("{:e}", sim.surface_height(x))),
         );
         writeln!(self.out, "{}", row.join(","))?;
         self.out.flush()

@@ -3,6 +3,10 @@
 //! Each interacting pair is stored once (i < j) with its separation; every particle also knows
 //! the pairs in which it is the second member. Pair quantities are therefore computed once and
 //! gathered per particle, which makes the sums independent of the thread count.
+//!
+//! Solid-wall particles sit after the fluid ones (indices ≥ `fluid`). Wall–wall pairs are never
+//! formed, and fluid–wall pairs are stored after all fluid–fluid pairs, so the scheme runs each
+//! kind of pair through its own flux without a branch per pair.
 
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -182,13 +186,17 @@ impl<const D: usize> CellGrid<D> {
 /// All pairs closer than the search radius, and each particle's view of them.
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
-    /// Pairs sorted by (i, j); the pairs of particle i as lower member are contiguous.
+    /// Fluid–fluid pairs sorted by (i, j), then fluid–wall pairs sorted by (i, j).
     pub pairs: Vec<Pair<D>>,
-    /// `first[i]..first[i + 1]`: pairs whose lower member is i.
+    /// `first[i]..first[i + 1]`: fluid–fluid pairs whose lower member is i.
     first: Vec<u32>,
+    /// `wall_first[i]..wall_first[i + 1]`: fluid–wall pairs of fluid particle i.
+    wall_first: Vec<u32>,
     /// `second_start[i]..second_start[i + 1]` indexes `second` for pairs whose upper member is i.
     second_start: Vec<u32>,
     second: Vec<u32>,
+    /// Index of the first fluid–wall pair in `pairs`.
+    wall_start: usize,
     grid: CellGrid<D>,
 }
 
@@ -204,21 +212,22 @@ pub struct Neighbour {
 }
 
 impl<const D: usize> NeighbourList<D> {
-    /// Finds every pair with distance < `radius`. Along periodic axes the domain must hold at
-    /// least [`MIN_PERIODIC_CELLS`] cells (checked when the case is loaded).
-    pub fn build(&mut self, x: &[Vector<D>], domain: &Domain<D>, radius: f64) {
+    /// Finds every pair with distance < `radius` that has a fluid member; particles from index
+    /// `fluid` on are walls. Along periodic axes the domain must hold at least
+    /// [`MIN_PERIODIC_CELLS`] cells (checked when the case is loaded).
+    pub fn build(&mut self, x: &[Vector<D>], domain: &Domain<D>, radius: f64, fluid: usize) {
         let n = x.len();
         self.grid.build(x, domain, radius);
         let grid = &self.grid;
         let r2 = radius * radius;
         // Chunks keep the pair order fixed whatever the thread count.
         const CHUNK: usize = 512;
-        let chunks: Vec<Vec<Pair<D>>> = (0..n.div_ceil(CHUNK))
+        let chunks: Vec<(Vec<Pair<D>>, Vec<Pair<D>>)> = (0..fluid.div_ceil(CHUNK))
             .into_par_iter()
             .map(|chunk| {
-                let mut local = Vec::new();
+                let (mut local, mut local_wall) = (Vec::new(), Vec::new());
                 let mut row = Vec::new();
-                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(n) {
+                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(fluid) {
                     let xi = x[i];
                     let cell = grid.cell_coords(&xi);
                     row.clear();
@@ -240,14 +249,20 @@ impl<const D: usize> NeighbourList<D> {
                         }
                     });
                     row.sort_unstable_by_key(|p| p.j);
-                    local.extend_from_slice(&row);
+                    let split = row.partition_point(|p| (p.j as usize) < fluid);
+                    local.extend_from_slice(&row[..split]);
+                    local_wall.extend_from_slice(&row[split..]);
                 }
-                local
+                (local, local_wall)
             })
             .collect();
         self.pairs.clear();
-        for c in chunks {
-            self.pairs.extend(c);
+        for (c, _) in &chunks {
+            self.pairs.extend_from_slice(c);
+        }
+        self.wall_start = self.pairs.len();
+        for (_, c) in &chunks {
+            self.pairs.extend_from_slice(c);
         }
         self.index(n);
     }
@@ -255,14 +270,23 @@ impl<const D: usize> NeighbourList<D> {
     fn index(&mut self, n: usize) {
         self.first.clear();
         self.first.resize(n + 1, 0);
+        self.wall_first.clear();
+        self.wall_first.resize(n + 1, 0);
         self.second_start.clear();
         self.second_start.resize(n + 1, 0);
-        for p in &self.pairs {
+        for p in &self.pairs[..self.wall_start] {
             self.first[p.i as usize + 1] += 1;
+        }
+        for p in &self.pairs[self.wall_start..] {
+            self.wall_first[p.i as usize + 1] += 1;
+        }
+        for p in &self.pairs {
             self.second_start[p.j as usize + 1] += 1;
         }
+        self.wall_first[0] = self.wall_start as u32;
         for k in 0..n {
             self.first[k + 1] += self.first[k];
+            self.wall_first[k + 1] += self.wall_first[k];
             self.second_start[k + 1] += self.second_start[k];
         }
         self.second.clear();
@@ -290,16 +314,26 @@ impl<const D: usize> NeighbourList<D> {
         &self.grid.order
     }
 
-    /// Visits every neighbour of `i` in a fixed order.
+    /// Fluid–fluid pairs are `pairs[..wall_start()]`, fluid–wall pairs the rest.
+    pub fn wall_start(&self) -> usize {
+        self.wall_start
+    }
+
+    /// Visits every neighbour of `i` (fluid and wall) in a fixed order.
     #[inline]
     pub fn for_each(&self, i: usize, mut f: impl FnMut(Neighbour)) {
-        for k in self.first[i] as usize..self.first[i + 1] as usize {
-            f(Neighbour {
-                j: self.pairs[k].j as usize,
-                pair: k,
-                sign: 1.0,
-            });
-        }
+        // Two plain ranges (fluid, then wall partners) keep the hot loop free of chained iterators.
+        let mut lower = |from: u32, to: u32| {
+            for k in from as usize..to as usize {
+                f(Neighbour {
+                    j: self.pairs[k].j as usize,
+                    pair: k,
+                    sign: 1.0,
+                });
+            }
+        };
+        lower(self.first[i], self.first[i + 1]);
+        lower(self.wall_first[i], self.wall_first[i + 1]);
         for &k in &self.second[self.second_start[i] as usize..self.second_start[i + 1] as usize] {
             f(Neighbour {
                 j: self.pairs[k as usize].i as usize,
@@ -311,8 +345,9 @@ impl<const D: usize> NeighbourList<D> {
 
     /// Number of neighbours of `i`.
     pub fn count(&self, i: usize) -> usize {
-        (self.first[i + 1] - self.first[i] + self.second_start[i + 1] - self.second_start[i])
-            as usize
+        (self.first[i + 1] - self.first[i] + self.wall_first[i + 1] - self.wall_first[i]
+            + self.second_start[i + 1]
+            - self.second_start[i]) as usize
     }
 }
 
@@ -321,16 +356,20 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// Pairs with a fluid member (index < `fluid`): fluid–fluid first, then fluid–wall.
     fn brute_force<const D: usize>(
         x: &[Vector<D>],
         domain: &Domain<D>,
         radius: f64,
+        fluid: usize,
     ) -> Vec<(u32, u32)> {
         let mut out = Vec::new();
-        for i in 0..x.len() {
-            for j in i + 1..x.len() {
-                if domain.minimum_image(x[i] - x[j]).norm() < radius {
-                    out.push((i as u32, j as u32));
+        for walls in [false, true] {
+            for i in 0..fluid {
+                for j in i + 1..x.len() {
+                    if (j >= fluid) == walls && domain.minimum_image(x[i] - x[j]).norm() < radius {
+                        out.push((i as u32, j as u32));
+                    }
                 }
             }
         }
@@ -338,6 +377,16 @@ mod tests {
     }
 
     fn check<const D: usize>(coords: Vec<f64>, periodic: [bool; D], radius: f64) {
+        let n = coords.len() / D;
+        check_with_walls(coords, periodic, radius, n);
+    }
+
+    fn check_with_walls<const D: usize>(
+        coords: Vec<f64>,
+        periodic: [bool; D],
+        radius: f64,
+        fluid: usize,
+    ) {
         let domain = Domain::<D> {
             min: Vector::<D>::zeros(),
             max: Vector::<D>::repeat(1.0),
@@ -348,9 +397,19 @@ mod tests {
             .map(Vector::<D>::from_column_slice)
             .collect();
         let mut list = NeighbourList::<D>::default();
-        list.build(&x, &domain, radius);
+        list.build(&x, &domain, radius, fluid);
         let found: Vec<(u32, u32)> = list.pairs.iter().map(|p| (p.i, p.j)).collect();
-        assert_eq!(found, brute_force(&x, &domain, radius));
+        assert_eq!(found, brute_force(&x, &domain, radius, fluid));
+        assert!(
+            list.pairs[..list.wall_start()]
+                .iter()
+                .all(|p| (p.j as usize) < fluid)
+        );
+        assert!(
+            list.pairs[list.wall_start()..]
+                .iter()
+                .all(|p| (p.j as usize) >= fluid)
+        );
         for p in &list.pairs {
             let d = domain.minimum_image(x[p.i as usize] - x[p.j as usize]);
             assert!((p.rij - d).norm() < 1e-14);
@@ -375,6 +434,12 @@ mod tests {
         fn matches_brute_force_2d(coords in prop::collection::vec(0.0f64..1.0, 2..600), px: bool, py: bool, radius in 0.05f64..0.3) {
             let coords = coords[..coords.len() / 2 * 2].to_vec();
             check::<2>(coords, [px, py], radius);
+        }
+        #[test]
+        fn matches_brute_force_with_walls(coords in prop::collection::vec(0.0f64..1.0, 2..600), walls in 0usize..150, px: bool, radius in 0.05f64..0.3) {
+            let coords = coords[..coords.len() / 2 * 2].to_vec();
+            let fluid = (coords.len() / 2).saturating_sub(walls);
+            check_with_walls::<2>(coords, [px, false], radius, fluid);
         }
         #[test]
         fn matches_brute_force_3d(coords in prop::collection::vec(0.0f64..1.0, 3..900), px: bool, py: bool, pz: bool, radius in 0.08f64..0.4) {

@@ -8,6 +8,9 @@ use crate::Vector;
 pub enum ParticleKind {
     /// An evolved fluid particle (kind 0 in output files).
     Fluid = 0,
+    /// A fixed solid-wall particle (kind 1 in output files; crate::walls). Walls come after
+    /// every fluid particle and keep their order.
+    Wall = 1,
 }
 
 /// The particle set: positions x, velocity v, density ρ, weight (volume) ω, id and kind.
@@ -47,6 +50,11 @@ impl<const D: usize> Particles<D> {
         self.rho.push(rho);
         self.omega.push(omega);
         self.kind.push(kind);
+    }
+
+    /// Number of fluid particles (they precede the walls).
+    pub fn fluid_count(&self) -> usize {
+        self.kind.partition_point(|&k| k == ParticleKind::Fluid)
     }
 
     /// Mass m_i = ω_i ρ_i.

@@ -12,6 +12,7 @@ use crate::kernel::{Kernel, SmoothingKernel};
 use crate::neighbors::NeighbourList;
 use crate::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
 use crate::transport::{TransportInput, TransportVelocity};
+use crate::walls::{Walls, wall_gradient};
 use crate::{Domain, Matrix, Vector};
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -65,6 +66,8 @@ pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
     pub lambda_clamp: f64,
     /// Body forces.
     pub body: BodyForce<D>,
+    /// Solid-wall particles (none for most periodic or free-surface cases).
+    pub walls: Walls<D>,
     _gradient: PhantomData<A>,
 }
 
@@ -82,6 +85,7 @@ where
         flux: F,
         lambda_clamp: f64,
         body: BodyForce<D>,
+        walls: Walls<D>,
     ) -> Self {
         Self {
             kernel,
@@ -89,6 +93,7 @@ where
             flux,
             lambda_clamp,
             body,
+            walls,
             _gradient: PhantomData,
         }
     }
@@ -106,10 +111,19 @@ where
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64) {
         let n = state.len();
-        ws.neighbours.build(&state.x, domain, self.kernel.support());
+        let fluid = self.walls.fluid(n);
+        ws.neighbours
+            .build(&state.x, domain, self.kernel.support(), fluid);
         self.kernel_values(ws);
         ws.fields.resize(n, F::NEEDS_GRADIENTS);
         self.equation_of_state(state, &mut ws.fields);
+        self.walls.extrapolate(
+            &self.eos,
+            &ws.neighbours,
+            &ws.kernel,
+            self.body.gravity,
+            &mut ws.fields,
+        );
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
         let c_geom = self.renormalisation(state, ws);
         let mut v0 = std::mem::take(&mut ws.fields.v0);
@@ -122,6 +136,8 @@ where
             },
             &mut v0,
         );
+        // Walls stay where they are.
+        v0[fluid..].fill(Vector::<D>::zeros());
         ws.fields.v0 = v0;
         if F::NEEDS_GRADIENTS {
             Self::slopes(state, ws);
@@ -146,7 +162,7 @@ where
         self.flux
             .prepare(&self.eos, &mut ws.fields, &state.x, self.body.gravity);
         self.pair_fluxes(state, ws);
-        info.dt_rho = self.gather(state, ws, rates);
+        info.dt_rho = self.gather(state, ws, rates, fluid);
         (info, dt)
     }
 
@@ -262,29 +278,81 @@ where
         )
     }
 
+    /// The exchange of fluid particle `i` with wall particle `w` (crate::walls): no mass,
+    /// the wall pressure along B_i∇W_iw, and the volume term of §12 F2 with the wall particle
+    /// standing in for i's mirror image (velocity ṽ_w, transport velocity v0_i mirrored), so
+    /// that a Lagrangian particle approaching the wall is compressed at the rate its mirror pair
+    /// would give. That rate matches the wall pressure work: with the wall's own velocity
+    /// (v_wall) instead, half the compression is missing and the pairs inject energy ∝ p_w v·A
+    /// (the hydrostatic tank then starts circulating).
+    #[inline]
+    fn wall_exchange(
+        &self,
+        state: &State<D>,
+        f: &Fields<D>,
+        i: usize,
+        w: usize,
+        grad: &Vector<D>,
+    ) -> (PairFlux<D>, f64) {
+        let a = wall_gradient(&f.b[i], grad);
+        let ww = state.omega[i] * state.omega[w];
+        let ale = (f.v0[i] - f.v[i] + self.walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
+        let p = self.walls.pressure(f, i, w);
+        (
+            PairFlux {
+                mass: 0.0,
+                momentum: a * (2.0 * ww * p),
+            },
+            ale,
+        )
+    }
+
     fn pair_fluxes(&self, state: &State<D>, ws: &mut Workspace<D>) {
         let (pairs, grad, f) = (&ws.neighbours.pairs, &ws.kernel.grad, &ws.fields);
+        let split = ws.neighbours.wall_start();
+        let (fluid_pairs, wall_pairs) = pairs.split_at(split);
+        let (fluid_grad, wall_grad) = grad.split_at(split);
         ws.exchange.clear();
         ws.exchange.par_extend(
-            pairs
+            fluid_pairs
                 .par_iter()
-                .zip(grad.par_iter())
+                .zip(fluid_grad.par_iter())
                 .map(|(p, g)| self.exchange(state, f, p.i as usize, p.j as usize, &p.rij, g)),
         );
+        ws.exchange.par_extend(
+            wall_pairs
+                .par_iter()
+                .zip(wall_grad.par_iter())
+                .map(|(p, g)| self.wall_exchange(state, f, p.i as usize, p.j as usize, g)),
+        );
         ws.exchange_upper.clear();
+        // A fluid particle is the upper member of fluid–fluid pairs only.
         if !A::ANTISYMMETRIC {
             ws.exchange_upper.par_extend(
-                pairs.par_iter().zip(grad.par_iter()).map(|(p, g)| {
-                    self.exchange(state, f, p.j as usize, p.i as usize, &-p.rij, &-g)
-                }),
+                fluid_pairs
+                    .par_iter()
+                    .zip(fluid_grad.par_iter())
+                    .map(|(p, g)| {
+                        self.exchange(state, f, p.j as usize, p.i as usize, &-p.rij, &-g)
+                    }),
             );
         }
     }
 
     /// Sums the pair exchanges into the rates of each particle, adds the Lagrangian part of
     /// the volume equation (§12 F2) and the body forces; returns the positivity limit Δt_ρ.
-    fn gather(&self, state: &State<D>, ws: &Workspace<D>, rates: &mut Rates<D>) -> f64 {
+    /// Only the `fluid` first particles evolve: the walls' rates are zero.
+    fn gather(
+        &self,
+        state: &State<D>,
+        ws: &Workspace<D>,
+        rates: &mut Rates<D>,
+        fluid: usize,
+    ) -> f64 {
         rates.resize(state.len());
+        rates.mass[fluid..].fill(0.0);
+        rates.omega[fluid..].fill(0.0);
+        rates.momentum[fluid..].fill(Vector::<D>::zeros());
         let (nl, kern, f) = (&ws.neighbours, &ws.kernel, &ws.fields);
         let (lower, upper) = (&ws.exchange, &ws.exchange_upper);
         let gravity = self.body.gravity;
@@ -293,11 +361,10 @@ where
             .par_iter_mut()
             .zip(f.v0.par_iter())
             .for_each(|(dx, v0)| *dx = *v0);
-        rates
-            .mass
+        rates.mass[..fluid]
             .par_iter_mut()
-            .zip(rates.momentum.par_iter_mut())
-            .zip(rates.omega.par_iter_mut())
+            .zip(rates.momentum[..fluid].par_iter_mut())
+            .zip(rates.omega[..fluid].par_iter_mut())
             .enumerate()
             .map(|(i, ((dm, dq), dw))| {
                 let mut m = 0.0;

@@ -315,8 +315,16 @@ impl<const D: usize> Simulation<D> {
     fn step_inner(&mut self, t_max: f64) -> Result<StepReport, Instability> {
         if self.step.is_multiple_of(REORDER_INTERVAL) && self.step > 0 {
             let order = self.engine.workspace().neighbours.cell_order();
-            if order.len() == self.particles.len() {
-                let order = order.to_vec();
+            let n = self.particles.len();
+            if order.len() == n {
+                // Fluid particles by cell; the walls keep their place at the end.
+                let fluid = self.particles.fluid_count();
+                let mut order: Vec<u32> = order
+                    .iter()
+                    .copied()
+                    .filter(|&k| (k as usize) < fluid)
+                    .collect();
+                order.extend(fluid as u32..n as u32);
                 self.particles.permute(&order);
             }
         }
@@ -437,18 +445,21 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
-    /// Pressure at `points` by Shepard interpolation, p(x) = Σ_j ω_j p_j W(x − x_j) / Σ_j ω_j W(x − x_j)
-    /// (exact for constant fields, no particle-scale smoothing beyond the kernel); NaN where no
-    /// particle lies within the kernel support (e.g. a probe in the air).
+    /// Pressure at `points` by Shepard interpolation over the fluid particles,
+    /// p(x) = Σ_j ω_j p_j W(x − x_j) / Σ_j ω_j W(x − x_j) (exact for constant fields, no
+    /// particle-scale smoothing beyond the kernel); NaN where no fluid particle lies within the
+    /// kernel support (e.g. a probe in the air). On a wall sensor only the fluid side counts,
+    /// so the value is the pressure the fluid exerts there, not the walls' extrapolated one.
     pub fn probe_pressure(&self, points: &[Vector<D>]) -> Vec<f64> {
         let p = &self.particles;
+        let fluid = p.fluid_count();
         let pressure = self.pressure();
         let support = 2.0 * self.engine.smoothing_length();
         points
             .par_iter()
             .map(|x| {
                 let (mut num, mut den) = (0.0, 0.0);
-                for ((xj, wj), pj) in p.x.iter().zip(&p.omega).zip(&pressure) {
+                for ((xj, wj), pj) in p.x[..fluid].iter().zip(&p.omega).zip(&pressure) {
                     let r = self.domain.minimum_image(x - xj).norm();
                     if r < support {
                         let w = wj * self.engine.kernel_value(r);
@@ -461,23 +472,45 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
+    /// The surge front along `axis`: the largest coordinate of any fluid particle centre.
+    pub fn front(&self, axis: usize) -> f64 {
+        let p = &self.particles;
+        p.x[..p.fluid_count()]
+            .par_iter()
+            .map(|x| x[axis])
+            .reduce(|| f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Free-surface height on the vertical line (last axis) through the horizontal position
+    /// `at`: the highest fluid particle centre within h of the line; NaN where the line is dry.
+    pub fn surface_height(&self, at: &[f64]) -> f64 {
+        let p = &self.particles;
+        let h = self.engine.smoothing_length();
+        let top = p.x[..p.fluid_count()]
+            .par_iter()
+            .filter(|x| (0..D - 1).map(|a| (x[a] - at[a]).powi(2)).sum::<f64>() < h * h)
+            .map(|x| x[D - 1])
+            .reduce(|| f64::NEG_INFINITY, f64::max);
+        if top.is_finite() { top } else { f64::NAN }
+    }
+
     /// Number of neighbours of each particle at the last evaluation.
     pub fn neighbour_counts(&self) -> Vec<usize> {
         let nl = &self.engine.workspace().neighbours;
         (0..nl.len()).map(|i| nl.count(i)).collect()
     }
 
-    /// Conserved totals, extremes and shape measures at the current time (SCHEME §6, §10.6).
+    /// Conserved totals, extremes and shape measures of the fluid at the current time
+    /// (SCHEME §6, §10.6); wall particles do not count.
     pub fn diagnostics(&self) -> Diagnostics<D> {
         let p = &self.particles;
         let g = self.engine.gravity().unwrap_or_else(Vector::<D>::zeros);
-        let n = p.len();
+        let n = p.fluid_count();
         let m: Vec<f64> = (0..n).into_par_iter().map(|i| p.mass(i)).collect();
-        let shape = Shape::of(&p.x, &p.v, &m);
+        let shape = Shape::of(&p.x[..n], &p.v[..n], &m);
         let internal = deterministic_sum(n, |i| m[i] * self.engine.specific_energy(p.rho[i]));
         let potential = deterministic_sum(n, |i| -m[i] * g.dot(&p.x[i]));
-        let (rho_min, rho_max) = p
-            .rho
+        let (rho_min, rho_max) = p.rho[..n]
             .par_iter()
             .fold(
                 || (f64::INFINITY, f64::NEG_INFINITY),

@@ -6,6 +6,7 @@ use super::spec::{
     EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
     ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind,
 };
+use super::wall_lattice::wall_particles;
 use super::{Case, CaseError, ParticleInput, locate};
 use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
 use crate::flux::{
@@ -19,6 +20,7 @@ use crate::renormalisation::{Plain, Symmetric};
 use crate::scheme::{BodyForce, FluidScheme};
 use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
 use crate::transport::{Eulerian, Lagrangian, Shifting, TransportVelocity, Xsph};
+use crate::walls::Walls;
 use crate::{Domain, Vector};
 use rayon::prelude::*;
 
@@ -82,16 +84,16 @@ fn with_eos<const D: usize, E: EquationOfState>(
     threads: Option<usize>,
 ) -> Result<Simulation<D>, CaseError> {
     let s = &case.spec;
-    let particles = fill::<D, E>(case, &eos)?;
+    let (particles, walls) = fill::<D, E>(case, &eos)?;
     let domain = Domain::<D> {
         min: vector(&s.domain.min),
         max: vector(&s.domain.max),
         periodic: std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a])),
     };
     let engine = match s.kernel.kind {
-        KernelKind::WendlandC2 => with_kernel::<D, WendlandC2, E>(case, eos),
-        KernelKind::WendlandC4 => with_kernel::<D, WendlandC4, E>(case, eos),
-        KernelKind::CubicSpline => with_kernel::<D, CubicSpline, E>(case, eos),
+        KernelKind::WendlandC2 => with_kernel::<D, WendlandC2, E>(case, eos, walls),
+        KernelKind::WendlandC4 => with_kernel::<D, WendlandC4, E>(case, eos, walls),
+        KernelKind::CubicSpline => with_kernel::<D, CubicSpline, E>(case, eos, walls),
     };
     let transport: Box<dyn TransportVelocity<D>> = match s.scheme.transport {
         TransportKind::Lagrangian => Box::new(Lagrangian),
@@ -164,6 +166,7 @@ fn shifting<const D: usize>(case: &Case) -> Shifting {
 fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
     case: &Case,
     eos: E,
+    walls: Walls<D>,
 ) -> Box<dyn Engine<D>> {
     let sc = &case.spec.scheme;
     if sc.flux == FluxKind::Gamma {
@@ -181,31 +184,40 @@ fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
             LimiterKind::Minmod => with_flux::<D, K, E, _>(
                 case,
                 eos,
+                walls,
                 GammaFlux::<Minmod>::new(gamma, alpha, variant, transported, lambda),
             ),
             LimiterKind::VanLeer => with_flux::<D, K, E, _>(
                 case,
                 eos,
+                walls,
                 GammaFlux::<VanLeer>::new(gamma, alpha, variant, transported, lambda),
             ),
         };
     }
     match (sc.reconstruction, sc.limiter) {
-        (ReconstructionKind::FirstOrder, _) => {
-            with_flux::<D, K, E, _>(case, eos, HllcFlux::<FirstOrder>::new(sc.surface_lambda))
-        }
+        (ReconstructionKind::FirstOrder, _) => with_flux::<D, K, E, _>(
+            case,
+            eos,
+            walls,
+            HllcFlux::<FirstOrder>::new(sc.surface_lambda),
+        ),
         (ReconstructionKind::Muscl, LimiterKind::Minmod) => {
-            with_flux::<D, K, E, _>(case, eos, HllcFlux::<Minmod>::new(sc.surface_lambda))
+            with_flux::<D, K, E, _>(case, eos, walls, HllcFlux::<Minmod>::new(sc.surface_lambda))
         }
-        (ReconstructionKind::Muscl, LimiterKind::VanLeer) => {
-            with_flux::<D, K, E, _>(case, eos, HllcFlux::<VanLeer>::new(sc.surface_lambda))
-        }
+        (ReconstructionKind::Muscl, LimiterKind::VanLeer) => with_flux::<D, K, E, _>(
+            case,
+            eos,
+            walls,
+            HllcFlux::<VanLeer>::new(sc.surface_lambda),
+        ),
     }
 }
 
 fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>(
     case: &Case,
     eos: E,
+    walls: Walls<D>,
     flux: F,
 ) -> Box<dyn Engine<D>> {
     let s = &case.spec;
@@ -216,11 +228,11 @@ fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>
     let clamp = s.scheme.renormalisation_clamp;
     if s.scheme.renormalisation {
         engine(FluidScheme::<K, E, F, Symmetric<D>, D>::new(
-            kernel, eos, flux, clamp, body,
+            kernel, eos, flux, clamp, body, walls,
         ))
     } else {
         engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
-            kernel, eos, flux, clamp, body,
+            kernel, eos, flux, clamp, body, walls,
         ))
     }
 }
@@ -233,11 +245,11 @@ struct Seed<const D: usize> {
 }
 
 /// Fills every `[[fluid]]` block on its lattice (cell-centred, spacing as close to Δx as the
-/// block allows) and sets the initial fields.
+/// block allows) and sets the initial fields; then lays the `[[wall]]` particles after them.
 fn fill<const D: usize, E: EquationOfState>(
     case: &Case,
     eos: &E,
-) -> Result<Particles<D>, CaseError> {
+) -> Result<(Particles<D>, Walls<D>), CaseError> {
     let s = &case.spec;
     let mut particles = Particles::<D>::default();
     for (b, block) in s.fluid.iter().enumerate() {
@@ -295,7 +307,33 @@ fn fill<const D: usize, E: EquationOfState>(
                 .to_string(),
         });
     }
-    Ok(particles)
+    if s.wall.is_empty() {
+        return Ok((particles, Walls::none()));
+    }
+    // Deep enough that a fluid particle on the wall has a full kernel support behind it.
+    let reach = 2.0 * s.resolution.h_over_dx;
+    let layers = (reach - 1e-9).ceil() as usize;
+    let mut walls = Walls {
+        first: particles.len(),
+        normal: Vec::new(),
+        slip: Vec::new(),
+        p_floor: eos.pressure(eos.reference_density()),
+    };
+    for wall in &s.wall {
+        for w in wall_particles::<D>(wall, s.resolution.dx, layers) {
+            let zero = Vector::<D>::zeros();
+            particles.push(
+                w.x,
+                zero,
+                eos.reference_density(),
+                w.omega,
+                ParticleKind::Wall,
+            );
+            walls.normal.push(w.normal);
+            walls.slip.push(w.slip);
+        }
+    }
+    Ok((particles, walls))
 }
 
 /// Appends caller-given particles (already checked by `Case::with_particles`).

@@ -7,6 +7,7 @@ mod locate;
 pub mod profiles;
 pub mod spec;
 mod validate;
+mod wall_lattice;
 
 pub use build::AnySimulation;
 pub use spec::CaseSpec;

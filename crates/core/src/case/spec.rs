@@ -31,6 +31,9 @@ pub struct CaseSpec {
     /// Blocks of fluid particles.
     #[serde(default)]
     pub fluid: Vec<FluidSpec>,
+    /// Solid walls (absent: none).
+    #[serde(default)]
+    pub wall: Vec<WallSpec>,
     /// Time series written during the run (absent: none).
     pub monitor: Option<MonitorSpec>,
 }
@@ -46,6 +49,31 @@ pub struct MonitorSpec {
     /// Points where the pressure is Shepard-interpolated, p = Σ ω_j p_j W_j / Σ ω_j W_j.
     #[serde(default)]
     pub pressure: Vec<Vec<f64>>,
+    /// The surge front along this axis: the largest coordinate of any fluid particle.
+    pub front: Option<Axis>,
+    /// Free-surface height at these horizontal positions (D − 1 coordinates each): the highest
+    /// fluid particle centre within h of the vertical line there, along the last axis.
+    #[serde(default)]
+    pub height: Vec<Vec<f64>>,
+}
+
+/// A coordinate axis.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
+}
+
+impl Axis {
+    /// Its index.
+    pub fn index(self) -> usize {
+        self as usize
+    }
 }
 
 /// `[domain]`.
@@ -364,6 +392,79 @@ pub struct FluidSpec {
     /// Piecewise overrides: later regions win inside their box.
     #[serde(default)]
     pub region: Vec<RegionSpec>,
+}
+
+/// One `[[wall]]`: fixed wall particles on the fluid's lattice, as many layers deep as the
+/// kernel reaches; their normals follow from the geometry.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WallSpec {
+    /// The walls of a rectangular tank whose inside is [min, max] (corners included).
+    Tank {
+        /// Lower corner of the inside.
+        min: Vec<f64>,
+        /// Upper corner of the inside.
+        max: Vec<f64>,
+        /// Sides left open, e.g. `["y_max"]` for an open top.
+        #[serde(default)]
+        open: Vec<Side>,
+        /// Slip condition (default free slip).
+        #[serde(default)]
+        slip: SlipKind,
+    },
+    /// A solid rectangular block [min, max] (an obstacle).
+    Block {
+        /// Lower corner.
+        min: Vec<f64>,
+        /// Upper corner.
+        max: Vec<f64>,
+        /// Slip condition (default free slip).
+        #[serde(default)]
+        slip: SlipKind,
+    },
+}
+
+/// A side of a box.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// x = min.
+    XMin,
+    /// x = max.
+    XMax,
+    /// y = min.
+    YMin,
+    /// y = max.
+    YMax,
+    /// z = min.
+    ZMin,
+    /// z = max.
+    ZMax,
+}
+
+impl Side {
+    /// (axis, whether it is the upper side).
+    pub fn axis(self) -> (usize, bool) {
+        match self {
+            Side::XMin => (0, false),
+            Side::XMax => (0, true),
+            Side::YMin => (1, false),
+            Side::YMax => (1, true),
+            Side::ZMin => (2, false),
+            Side::ZMax => (2, true),
+        }
+    }
+}
+
+/// Wall slip conditions.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SlipKind {
+    /// Free slip (default: inviscid cases).
+    #[default]
+    Free,
+    /// No slip.
+    NoSlip,
 }
 
 /// A `[[fluid.region]]` override.

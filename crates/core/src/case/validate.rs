@@ -1,6 +1,6 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
-use super::spec::{EosSpec, FluidSpec, ProfileSpec};
+use super::spec::{EosSpec, FluidSpec, ProfileSpec, WallSpec};
 use super::{Case, CaseError, locate};
 use crate::neighbors::MIN_PERIODIC_CELLS;
 
@@ -208,6 +208,28 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         for (k, point) in m.pressure.iter().enumerate() {
             c.vector(&format!("monitor.pressure.{k}"), point)?;
         }
+        if let Some(axis) = m.front
+            && axis.index() >= s.dimension
+        {
+            return Err(c.fail(
+                "monitor.front",
+                format!(
+                    "= {axis:?}: the case has {} axes; use \"x\" or \"y\"",
+                    s.dimension
+                ),
+            ));
+        }
+        for (k, point) in m.height.iter().enumerate() {
+            if point.len() + 1 != s.dimension || !point.iter().all(|x| x.is_finite()) {
+                return Err(c.fail(
+                    &format!("monitor.height.{k}"),
+                    format!(
+                        "a height probe gives the {} horizontal coordinate(s) of a vertical line (the last axis is vertical)",
+                        s.dimension - 1
+                    ),
+                ));
+            }
+        }
     }
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
@@ -216,8 +238,54 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     for (b, f) in s.fluid.iter().enumerate() {
         total = total.saturating_add(check_block(&c, b, f)?);
     }
+    for (w, wall) in s.wall.iter().enumerate() {
+        check_wall(&c, w, wall)?;
+    }
     if total > MAX_PARTICLES {
         return Err(c.fail("resolution.dx", format!("the case would create {total} particles, more than {MAX_PARTICLES}; coarsen resolution.dx")));
+    }
+    Ok(())
+}
+
+/// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension.
+fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseError> {
+    let s = &c.case.spec;
+    let key = |k: &str| format!("wall.{w}.{k}");
+    let (min, max) = match wall {
+        WallSpec::Tank { min, max, .. } | WallSpec::Block { min, max, .. } => (min, max),
+    };
+    c.vector(&key("min"), min)?;
+    c.vector(&key("max"), max)?;
+    for a in 0..s.dimension {
+        if max[a] - min[a] < s.resolution.dx {
+            return Err(c.fail(
+                &key("max"),
+                format!(
+                    "the wall box [{}, {}] along axis {a} is narrower than one spacing resolution.dx = {}; make max larger than min",
+                    min[a], max[a], s.resolution.dx
+                ),
+            ));
+        }
+        if s.domain.periodic.as_ref().is_some_and(|p| p[a]) {
+            return Err(c.fail(
+                &format!("wall.{w}"),
+                format!(
+                    "axis {a} is periodic; walls need open axes (drop it from domain.periodic)"
+                ),
+            ));
+        }
+    }
+    if let WallSpec::Tank { open, .. } = wall
+        && let Some(side) = open.iter().find(|side| side.axis().0 >= s.dimension)
+    {
+        return Err(c.fail(
+            &key("open"),
+            format!(
+                "a {} side does not exist in {} dimensions; list only x_min … y_max",
+                ["x", "y", "z"][side.axis().0],
+                s.dimension
+            ),
+        ));
     }
     Ok(())
 }

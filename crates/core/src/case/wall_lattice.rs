@@ -1,0 +1,170 @@
+//! Wall particles of a `[[wall]]` block on the fluid's cell-centred lattice (crate::walls), with
+//! the normal of each taken from the geometry, so that case files never state normals.
+
+use super::spec::{SlipKind, WallSpec};
+use crate::Vector;
+use crate::walls::Slip;
+
+/// One wall particle: position, unit normal into the fluid, volume, slip.
+pub(super) struct WallParticle<const D: usize> {
+    pub x: Vector<D>,
+    pub normal: Vector<D>,
+    pub omega: f64,
+    pub slip: Slip,
+}
+
+/// The particles of `wall`, `layers` deep behind its surface, spacing as close to `dx` as the
+/// box allows (the same rule as the fluid blocks, so a fluid block filling a tank's inside
+/// lines up with its walls).
+pub(super) fn wall_particles<const D: usize>(
+    wall: &WallSpec,
+    dx: f64,
+    layers: usize,
+) -> Vec<WallParticle<D>> {
+    let (min, max, slip) = match wall {
+        WallSpec::Tank { min, max, slip, .. } | WallSpec::Block { min, max, slip } => {
+            (min, max, slip)
+        }
+    };
+    let slip = match slip {
+        SlipKind::Free => Slip::Free,
+        SlipKind::NoSlip => Slip::NoSlip,
+    };
+    let lo = Vector::<D>::from_column_slice(&min[..D]);
+    let hi = Vector::<D>::from_column_slice(&max[..D]);
+    let counts: [i64; D] = std::array::from_fn(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as i64);
+    let spacing = Vector::<D>::from_fn(|a, _| (hi[a] - lo[a]) / counts[a] as f64);
+    let omega: f64 = spacing.iter().product();
+    let position =
+        |k: &[i64; D]| Vector::<D>::from_fn(|a, _| lo[a] + (k[a] as f64 + 0.5) * spacing[a]);
+    // Lattice index range along each axis, and which points belong to the wall.
+    let (from, to): ([i64; D], [i64; D]) = match wall {
+        WallSpec::Tank { open, .. } => {
+            let l = layers as i64;
+            let mut from = [-l; D];
+            let mut to: [i64; D] = std::array::from_fn(|a| counts[a] + l);
+            for side in open {
+                let (a, upper) = side.axis();
+                if upper {
+                    to[a] = counts[a];
+                } else {
+                    from[a] = 0;
+                }
+            }
+            (from, to)
+        }
+        WallSpec::Block { .. } => ([0; D], counts),
+    };
+    let mut out = Vec::new();
+    let mut k = from;
+    loop {
+        let inside = (0..D).all(|a| k[a] >= 0 && k[a] < counts[a]);
+        let x = position(&k);
+        let normal = match wall {
+            // Behind a tank wall: towards the nearest point of the inside (diagonal at corners).
+            WallSpec::Tank { .. } if !inside => {
+                let d = Vector::<D>::from_fn(|a, _| x[a].clamp(lo[a], hi[a]) - x[a]);
+                Some(d / d.norm())
+            }
+            // Inside a block: out through its nearest face.
+            WallSpec::Block { .. } => {
+                let (mut best, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
+                for a in 0..D {
+                    for (depth, sign) in [(x[a] - lo[a], -1.0), (hi[a] - x[a], 1.0)] {
+                        if depth < best {
+                            best = depth;
+                            normal = Vector::<D>::zeros();
+                            normal[a] = sign;
+                        }
+                    }
+                }
+                Some(normal)
+            }
+            _ => None,
+        };
+        if let Some(normal) = normal {
+            out.push(WallParticle {
+                x,
+                normal,
+                omega,
+                slip,
+            });
+        }
+        // Next lattice index (odometer, axis 0 fastest).
+        let mut a = 0;
+        loop {
+            if a == D {
+                return out;
+            }
+            k[a] += 1;
+            if k[a] < to[a] {
+                break;
+            }
+            k[a] = from[a];
+            a += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::spec::Side;
+
+    fn tank(open: Vec<Side>) -> WallSpec {
+        WallSpec::Tank {
+            min: vec![0.0, 0.0],
+            max: vec![1.0, 0.5],
+            open,
+            slip: SlipKind::Free,
+        }
+    }
+
+    #[test]
+    fn closed_tank_is_a_shell_of_whole_layers() {
+        let w = wall_particles::<2>(&tank(vec![]), 0.1, 3);
+        // (10 + 6) × (5 + 6) lattice minus the 10 × 5 inside.
+        assert_eq!(w.len(), 16 * 11 - 50);
+        for p in &w {
+            let outside = p.x[0] < 0.0 || p.x[0] > 1.0 || p.x[1] < 0.0 || p.x[1] > 0.5;
+            assert!(outside, "wall particle inside the tank at {:?}", p.x);
+            assert!((p.normal.norm() - 1.0).abs() < 1e-12);
+            // The normal points back towards the inside.
+            let gap = |x: Vector<2>| {
+                let d = Vector::<2>::new(x[0].clamp(0.0, 1.0) - x[0], x[1].clamp(0.0, 0.5) - x[1]);
+                d.norm()
+            };
+            assert!(gap(p.x + p.normal * 1e-3) < gap(p.x));
+        }
+        let below = w
+            .iter()
+            .find(|p| p.x[0] > 0.0 && p.x[0] < 1.0 && p.x[1] < 0.0)
+            .unwrap();
+        assert_eq!(below.normal, Vector::<2>::new(0.0, 1.0));
+        assert!(w.iter().all(|p| (p.omega - 0.01).abs() < 1e-15));
+    }
+
+    #[test]
+    fn open_top_has_no_lid() {
+        let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3);
+        assert_eq!(w.len(), 16 * 8 - 50);
+        assert!(w.iter().all(|p| p.x[1] < 0.5));
+    }
+
+    #[test]
+    fn block_normals_leave_through_the_nearest_face() {
+        let b = WallSpec::Block {
+            min: vec![0.0, 0.0],
+            max: vec![0.4, 0.2],
+            slip: SlipKind::NoSlip,
+        };
+        let w = wall_particles::<2>(&b, 0.1, 3);
+        assert_eq!(w.len(), 8);
+        let left = w
+            .iter()
+            .find(|p| (p.x[0] - 0.05).abs() < 1e-12 && (p.x[1] - 0.05).abs() < 1e-12)
+            .unwrap();
+        assert_eq!(left.normal, Vector::<2>::new(-1.0, 0.0));
+        assert!(w.iter().all(|p| p.slip == Slip::NoSlip));
+    }
+}

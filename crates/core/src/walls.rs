@@ -1,0 +1,148 @@
+//! Solid walls made of fixed dummy particles (Adami, Hu & Adams 2012; SCHEME §7.2).
+//!
+//! Wall particles sit on the fluid's lattice behind the wall surface, `layers` deep so that a
+//! fluid particle touching the wall has a full kernel support. They are never evolved. At every
+//! stage each takes the Shepard average of its fluid neighbours, extrapolated hydrostatically,
+//!
+//!   p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f (x_w − x_f) W_wf) / Σ_f W_wf,   ρ_w = p⁻¹(p_w),
+//!
+//! and a velocity mirrored about the wall (no-slip: ṽ_w = −v̄_f; free-slip: only the normal
+//! component of v̄_f is reversed). Because they enter every neighbour sum (E_i, slopes, shifting,
+//! the γ potential), a fluid particle next to a wall sees a complete neighbourhood: λ_min stays
+//! ≈ 1 there, so it is not mistaken for a free surface, and the renormalised pressure gradient
+//! of a hydrostatic column is exact up to the lattice error.
+//!
+//! A fluid–wall pair exchanges no mass (the wall is impermeable, so Σ ωρ of the fluid is exact)
+//! and the momentum 2 ω_i ω_w p* B_i ∇W_iw with the acoustic solution of the mirror-state
+//! Riemann problem, p* = ½(p_i + p_w) − ρ_i c_i (v_i − v_wall)·n_w (n_w the wall particle's
+//! normal into the fluid). At a mirror state this is the exact partial Riemann wall condition
+//! of SCHEME §7.1. It acts on the approach speed along the wall normal only — not along the pair
+//! direction, which would brake tangential flow with an O(1/M) friction — so flow along the
+//! wall is not slowed and γ-SPH-ALE keeps its low-Mach accuracy. Without it, the centred wall
+//! coupling is undamped and forward Euler amplifies it (the hydrostatic tank's KE grew ×10 per
+//! 0.2 s). Walls are at rest (v_wall = 0).
+//!
+//! Walls never pull on the fluid: p_w and p* are floored at the EOS's free-surface pressure
+//! p(ρ0). Without the floor, wall particles above a free surface extrapolate a negative
+//! hydrostatic pressure and pull the contact line up the wall (seen in the hydrostatic tank),
+//! and a jet leaving a wall would be held by a suction of order ρ c |v_n| — the "sticky wall"
+//! of many SPH codes.
+
+use crate::eos::EquationOfState;
+use crate::fields::{Fields, PairKernel};
+use crate::neighbors::NeighbourList;
+use crate::{Matrix, Vector};
+use rayon::prelude::*;
+
+/// How the fluid slides along a wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slip {
+    /// Free slip: only the normal velocity is mirrored.
+    Free,
+    /// No slip: the whole velocity is mirrored (ṽ_w = 2 v_wall − v̄_f).
+    NoSlip,
+}
+
+/// The wall particles of a run: those from index `first` on.
+#[derive(Clone, Debug)]
+pub struct Walls<const D: usize> {
+    /// Index of the first wall particle; every fluid particle comes before.
+    pub first: usize,
+    /// Unit normal pointing into the fluid, per wall particle (from the wall's geometry).
+    pub normal: Vec<Vector<D>>,
+    /// Slip condition, per wall particle.
+    pub slip: Vec<Slip>,
+    /// The least pressure a wall exerts: the EOS's free-surface pressure p(ρ0).
+    pub p_floor: f64,
+}
+
+impl<const D: usize> Walls<D> {
+    /// No walls: every particle is fluid.
+    pub fn none() -> Self {
+        Self {
+            first: usize::MAX,
+            normal: Vec::new(),
+            slip: Vec::new(),
+            p_floor: 0.0,
+        }
+    }
+
+    /// Number of fluid particles in a set of `n`.
+    pub fn fluid(&self, n: usize) -> usize {
+        self.first.min(n)
+    }
+
+    /// Sets ρ, p, c and the mirrored velocity of every wall particle from its fluid neighbours
+    /// (the EOS of the fluid particles must already be evaluated).
+    pub fn extrapolate<E: EquationOfState>(
+        &self,
+        eos: &E,
+        nl: &NeighbourList<D>,
+        kern: &PairKernel<D>,
+        gravity: Option<Vector<D>>,
+        f: &mut Fields<D>,
+    ) {
+        let n = f.rho.len();
+        let first = self.fluid(n);
+        if first == n {
+            return;
+        }
+        let g = gravity.unwrap_or_else(Vector::<D>::zeros);
+        let rho0 = eos.reference_density();
+        let state: Vec<(f64, Vector<D>)> = (first..n)
+            .into_par_iter()
+            .map(|w| {
+                let (mut sw, mut sp, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
+                nl.for_each(w, |nb| {
+                    let weight = kern.w[nb.pair];
+                    // x_w − x_f: w is always the upper member of a fluid–wall pair.
+                    let r_wf = nl.pairs[nb.pair].rij * nb.sign;
+                    sw += weight;
+                    sp += weight * (f.p[nb.j] + f.rho[nb.j] * g.dot(&r_wf));
+                    sv += f.v[nb.j] * weight;
+                });
+                if sw == 0.0 {
+                    return (rho0, Vector::<D>::zeros());
+                }
+                let rho = eos.density((sp / sw).max(self.p_floor)).unwrap_or(rho0);
+                let v_bar = sv / sw;
+                let k = w - first;
+                let v = match self.slip[k] {
+                    Slip::NoSlip => -v_bar,
+                    Slip::Free => self.mirror(w, &v_bar),
+                };
+                (rho, v)
+            })
+            .collect();
+        for (k, (rho, v)) in state.into_iter().enumerate() {
+            let w = first + k;
+            f.rho[w] = rho;
+            (f.p[w], f.c[w]) = eos.pressure_and_sound_speed(rho);
+            f.v[w] = v;
+        }
+    }
+}
+
+impl<const D: usize> Walls<D> {
+    /// `u` mirrored about the wall surface at wall particle `w` (normal component reversed).
+    #[inline]
+    pub fn mirror(&self, w: usize, u: &Vector<D>) -> Vector<D> {
+        let n = self.normal[w - self.first];
+        u - n * (2.0 * u.dot(&n))
+    }
+
+    /// The pressure p* a fluid particle i and a wall particle w exchange (see the module
+    /// notes).
+    #[inline]
+    pub fn pressure(&self, f: &Fields<D>, i: usize, w: usize) -> f64 {
+        let approach = -f.v[i].dot(&self.normal[w - self.first]);
+        (0.5 * (f.p[i] + f.p[w]) + f.rho[i] * f.c[i] * approach).max(self.p_floor)
+    }
+}
+
+/// The fluid–wall pair gradient B_i ∇W_iw: one-sided, because the wall absorbs momentum anyway
+/// and a wall particle's own B (from fluid neighbours only) means nothing.
+#[inline]
+pub fn wall_gradient<const D: usize>(b_i: &Matrix<D>, grad: &Vector<D>) -> Vector<D> {
+    b_i * grad
+}
