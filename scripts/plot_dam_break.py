@@ -180,7 +180,12 @@ def tank(root, out):
 
 
 def snapshots(run, flux, scale, out):
-    with h5py.File(next(run.glob("*.h5")), "r") as f:
+    try:
+        f = h5py.File(next(run.glob("*.h5")), "r")
+    except OSError as e:  # a run still writing holds the file's lock
+        print(f"skipping snapshots of {run}: {e}")
+        return
+    with f:
         groups = [f["output"][k] for k in sorted(f["output"])]
         times = np.array([g.attrs["time"] for g in groups]) * scale
         fig, axes = plt.subplots(2, 2, figsize=(12, 5.5))

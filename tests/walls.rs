@@ -149,9 +149,63 @@ fn column_collapse_front_follows_the_experiments() {
         // Z = 2 is reached at T = 1.66–1.72 in the three experimental sets (Koshizuka & Oka,
         // Martin & Moyce 1.125 in and 2.25 in). This coarse check only catches a front that is
         // grossly wrong (a sticky or leaking floor): the CASES goal (band ± 5 %, i.e.
-        // 1.58–1.81) is not met by γ-SPH-ALE at a/Δx = 40 (1.46, README).
+        // 1.58–1.81) is not met at a/Δx = 40 (1.51 γ-SPH-ALE, 1.50 MUSCL-HLLC, README).
         let t2 = arrival(&front, 2.0);
         eprintln!("{flux}: front reaches Z = 2 at T = {t2:.3}");
         assert!((1.25..=1.75).contains(&t2), "{flux}: Z = 2 at T = {t2}");
     }
+}
+
+/// A closed tank of water at rest with a denser square in it, no gravity: the pulse rings
+/// between the walls and must lose energy, never gain it. γ-SPH-ALE with shifted transport
+/// gained 85 % by t = 4 while shifting could move particles towards or away from the walls
+/// (transport::Shifting keeps only the tangential part there now).
+#[test]
+fn a_pulse_in_a_closed_tank_loses_energy() {
+    let text = r#"
+dimension = 2
+[domain]
+min = [-0.2, -0.2]
+max = [2.2, 1.2]
+[resolution]
+dx = 0.05
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 31.32
+[scheme]
+flux = "gamma"
+transport = "shifting"
+[time]
+end = 2.0
+[[fluid]]
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+[[fluid.region]]
+min = [0.3, 0.2]
+max = [0.7, 0.6]
+density = 1005.0
+[[wall]]
+type = "tank"
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+"#;
+    let case = sphale_core::case::Case::from_text(text, "<pulse>", None, &[])
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = build_2d(&case, 2);
+    let start = sim.diagnostics();
+    common::run_to(&mut sim, 2.0);
+    let end = sim.diagnostics();
+    eprintln!(
+        "closed tank pulse: energy {:e} → {:e}",
+        start.energy, end.energy
+    );
+    assert!(
+        end.energy < start.energy,
+        "energy grew: {} → {}",
+        start.energy,
+        end.energy
+    );
+    assert!(((end.mass - start.mass) / start.mass).abs() < 1e-12);
+    assert_eq!(penetration(&sim, [0.0, 0.0], [2.0, 1.0]), 0.0);
 }

@@ -20,6 +20,9 @@ pub struct Fields<const D: usize> {
     pub lambda: Vec<f64>,
     /// Unit eigenvector of sym E_i for λ_min: the free-surface normal (up to sign).
     pub normal: Vec<Vector<D>>,
+    /// Σ_w W_iw n_w over the wall neighbours of fluid particle i (zero away from walls; empty
+    /// when the case has no walls).
+    pub wall_normal: Vec<Vector<D>>,
     /// Renormalisation matrix B_i (identity when renormalisation is off or clamped).
     pub b: Vec<Matrix<D>>,
     /// Renormalised density gradient (MUSCL only).

@@ -343,6 +343,18 @@ impl<const D: usize> NeighbourList<D> {
         }
     }
 
+    /// Visits the wall neighbours of fluid particle `i`.
+    #[inline]
+    pub fn for_each_wall(&self, i: usize, mut f: impl FnMut(Neighbour)) {
+        for k in self.wall_first[i] as usize..self.wall_first[i + 1] as usize {
+            f(Neighbour {
+                j: self.pairs[k].j as usize,
+                pair: k,
+                sign: 1.0,
+            });
+        }
+    }
+
     /// Number of neighbours of `i`.
     pub fn count(&self, i: usize) -> usize {
         (self.first[i + 1] - self.first[i] + self.wall_first[i + 1] - self.wall_first[i]

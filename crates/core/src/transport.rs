@@ -83,7 +83,11 @@ impl<const D: usize> TransportVelocity<D> for Xsph {
 /// δv_s,i = −2h U_max Σ_j ω_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
 /// global speed U_max = max_j |v_j| (a local speed switches the shift off at stagnation
 /// points, F4). At free surfaces (λ_min below `lambda_high`) only the tangential part is kept,
-/// and none below `lambda_low`. Purely Lagrangian particles clump under tension (F3).
+/// and none below `lambda_low`. Next to a wall only the part along the wall is kept: wall
+/// particles count in the sum (so the wall does not look like a free surface), but a shift
+/// towards or away from the wall would compress the fluid against it or open a gap, since no
+/// fluid can follow from the wall side (a closed box with a density pulse gained 85 % of its
+/// energy that way). Purely Lagrangian particles clump under tension (F3).
 #[derive(Clone, Copy, Debug)]
 pub struct Shifting {
     /// Smoothing length h.
@@ -131,6 +135,9 @@ impl<const D: usize> TransportVelocity<D> for Shifting {
             if lambda < self.lambda_high {
                 let n = f.normal[i];
                 shift -= n * shift.dot(&n);
+            }
+            if let Some(wall) = f.wall_normal.get(i).and_then(|n| n.try_normalize(0.0)) {
+                shift -= wall * shift.dot(&wall);
             }
             *out = f.v[i] + shift;
         });

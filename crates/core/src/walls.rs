@@ -85,6 +85,7 @@ impl<const D: usize> Walls<D> {
         let n = f.rho.len();
         let first = self.fluid(n);
         if first == n {
+            f.wall_normal.clear();
             return;
         }
         let g = gravity.unwrap_or_else(Vector::<D>::zeros);
@@ -120,6 +121,15 @@ impl<const D: usize> Walls<D> {
             (f.p[w], f.c[w]) = eos.pressure_and_sound_speed(rho);
             f.v[w] = v;
         }
+        f.wall_normal.clear();
+        f.wall_normal
+            .par_extend((0..first).into_par_iter().map(|i| {
+                let mut normal = Vector::<D>::zeros();
+                nl.for_each_wall(i, |nb| {
+                    normal += self.normal[nb.j - first] * kern.w[nb.pair]
+                });
+                normal
+            }));
     }
 }
 
