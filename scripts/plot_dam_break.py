@@ -57,6 +57,12 @@ def runs(root, case):
     return found
 
 
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"wrote {path}")
+
+
 def first_time(t, y, level):
     hit = np.nonzero(y >= level)[0]
     return t[hit[0]] if len(hit) else math.nan
@@ -89,9 +95,7 @@ def hydrostatic(root, out):
     ax_v.set(xlabel="t √(g/H)", ylabel="max |v| / √(gH)", title="hydrostatic tank: residual motion")
     for ax in (ax_p, ax_v):
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "hydrostatic_tank.png", dpi=120)
-    print(f"wrote {out / 'hydrostatic_tank.png'}")
+    save(fig, out / "hydrostatic_tank.png")
 
 
 def column(root, out):
@@ -129,9 +133,7 @@ def column(root, out):
     ax.set(xlabel="T = t √(2g/a)", ylabel="Z = x_front / a", xlim=(0, 3.5), ylim=(1, 4.2),
            title="column collapse, n² = 2")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "dam_break_column.png", dpi=120)
-    print(f"wrote {out / 'dam_break_column.png'}")
+    save(fig, out / "dam_break_column.png")
 
 
 def tank(root, out):
@@ -172,9 +174,7 @@ def tank(root, out):
         window = (t > 3.3) & (t < 5.0)
         mean = p[window].mean() if window.any() else math.nan
         print(f"| {STYLE[flux][0]} | {first_time(t, p, 0.25):.3f} | {mean:.3f} | {second:.3f} |")
-    fig.tight_layout()
-    fig.savefig(out / "dam_break_tank.png", dpi=120)
-    print(f"wrote {out / 'dam_break_tank.png'}")
+    save(fig, out / "dam_break_tank.png")
     for flux, d in found.items():
         snapshots(d, flux, scale, out)
 
