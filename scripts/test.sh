@@ -6,8 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export RUST_BACKTRACE=0
+# Builds target/release/sphale too, which the pytest suite compares with Python bit for bit.
+# No separate `cargo build -p sphale-cli`: without the dev-dependencies its features differ and
+# it would rebuild sphale-core (4 min); the wheel shares this build (see crates/py/Cargo.toml).
 cargo test --release --workspace
-# The pytest suite compares Python with this binary bit for bit.
-cargo build --release -p sphale-cli
 python3 -m pip install -q ./crates/py
 python3 -m pytest -q tests/python
