@@ -326,6 +326,15 @@ fn bad_wall_is_refused() {
     assert_refused("wall-name", &text, &open, &["wall", "top"]);
     let text = format!("{GOOD}{wall}max = [1.0, 1.0]\n");
     assert_refused("wall-periodic", &text, &[], &["wall.0", "periodic"]);
+    // A block may lie along a periodic axis only if it spans the whole period.
+    let block = "[[wall]]\ntype = \"block\"\nmin = [0.2, 0.0]\nmax = [0.5, 0.3]\n";
+    let text = format!("{GOOD}{block}");
+    assert_refused(
+        "wall-periodic-block",
+        &text,
+        &[],
+        &["wall.0", "spanning the whole domain"],
+    );
 }
 
 /// The monitor's front and height columns follow the fluid, and walls never count as fluid.
@@ -449,4 +458,12 @@ fn interrupted_run_keeps_a_valid_file() {
     let t = last.attr("time").unwrap().read_scalar::<f64>().unwrap();
     assert!(t > 0.0 && t < 1000.0);
     assert_eq!(read_f64(&last, "rho").len(), 100);
+}
+
+#[test]
+fn bad_viscosity_is_refused() {
+    let text = format!("{GOOD}[viscosity]\nnu = -1e-6\n");
+    assert_refused("viscosity", &text, &[], &["viscosity.nu", "positive"]);
+    let text = format!("{GOOD}[viscosity]\nmu = 1e-3\n");
+    assert_refused("viscosity-key", &text, &[], &["mu"]);
 }

@@ -10,7 +10,7 @@ use sphale_core::flux::{HllcFlux, VanLeer};
 use sphale_core::integrate::Integrator;
 use sphale_core::kernel::{SmoothingKernel, WendlandC2};
 use sphale_core::renormalisation::{OneSided, PairGradient, Symmetric};
-use sphale_core::scheme::{BodyForce, FluidScheme};
+use sphale_core::scheme::{FluidScheme, Physics};
 use sphale_core::simulation::{Simulation, StepRule, TimeStepControl, engine};
 use sphale_core::transport::{Lagrangian, TransportInput, TransportVelocity};
 use sphale_core::walls::Walls;
@@ -122,10 +122,10 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 
     /// Σωρ and Σωρv are conserved to round-off over 1000 steps for every flux, transport
-    /// velocity and EOS, renormalised or not.
+    /// velocity and EOS, renormalised or not, with or without laminar viscosity.
     #[test]
     fn mass_and_momentum_are_conserved(eos in 0usize..3, flux in 0usize..6, transport in 0usize..4,
-                                       renormalise: bool, seed: u64) {
+                                       renormalise: bool, viscous: bool, seed: u64) {
         // Known limitation, not a conservation failure: fixed (Eulerian) particles on a
         // disordered set feel the zeroth-order error p Σ_j ω_j A_ij, which the ideal gas's
         // large absolute pressure (p = ρc²/γ) turns into a drain that empties a particle
@@ -139,7 +139,11 @@ proptest! {
             _ => 0.3,
         };
         let scheme = format!("{}\n{}\nrenormalisation = {renormalise}", FLUX[flux], TRANSPORT[transport]);
-        let mut sim = build(&case_text(EOS[eos], &scheme));
+        let mut text = case_text(EOS[eos], &scheme);
+        if viscous {
+            text.push_str("[viscosity]\nnu = 0.01\n");
+        }
+        let mut sim = build(&text);
         randomise(&mut sim, seed, jitter, 0.01, 0.02);
         let (dm, dq) = drift(&mut sim, 1000);
         prop_assert!(dm <= 1e-12, "mass drift {dm:e}");
@@ -156,7 +160,7 @@ fn with_pair_gradient<A: PairGradient<2>>(seed: u64) -> Simulation<2> {
         Tait::new(RHO0, C0, 7.0, 0.0),
         HllcFlux::new(0.75),
         0.4,
-        BodyForce::default(),
+        Physics::default(),
         Walls::none(),
     );
     let mut sim = Simulation::new(

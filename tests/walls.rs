@@ -38,48 +38,235 @@ fn max_speed(sim: &Simulation<2>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The hydrostatic tank (CASES §3) with `flux`, H/Δx = 20, to t = 20 √(H/g): bottom pressure,
-/// rest, no penetration, mass.
-fn hydrostatic(flux: &str) {
-    let dx = 0.05;
-    let case = load(
-        "hydrostatic_tank.toml",
-        &overrides(&[
-            &format!("scheme.flux={flux}"),
-            &format!("resolution.dx={dx}"),
-        ]),
-    );
-    let mut sim = build_2d(&case, 2);
+/// What a fluid at rest under gravity shows after `end`: the worst bottom-layer pressure error
+/// against ρ0 g (H − y) over ρ0gH, the largest speed after the start-up (t > 5 √(H/g)), the
+/// deepest wall crossing, the relative mass drift. H = 1, bottom at y = 0, `p_top` the pressure
+/// at the free surface or lid.
+struct Rest {
+    bottom: f64,
+    v_late: f64,
+    leak: f64,
+    mass: f64,
+}
+
+fn at_rest(
+    case: &sphale_core::case::Case,
+    inside: ([f64; 2], [f64; 2]),
+    p_top: f64,
+    end: f64,
+) -> Rest {
+    at_rest_with_walls(case, inside, p_top, end).0
+}
+
+/// `at_rest`, and the worst pressure error of the wall particles under the fluid (the floor
+/// between the side walls) against the same hydrostatic law, over ρ0gH.
+fn at_rest_with_walls(
+    case: &sphale_core::case::Case,
+    inside: ([f64; 2], [f64; 2]),
+    p_top: f64,
+    end: f64,
+) -> (Rest, f64) {
+    let mut sim = build_2d(case, 2);
     let m0 = sim.diagnostics().mass;
-    let end = 20.0 / G.sqrt();
-    // After the start-up transient (t > 5 √(H/g)): the largest speed seen and penetration.
     let (mut v_late, mut leak) = (0.0f64, 0.0f64);
     sim.advance_to(end, |s, _| {
         if s.time > 5.0 / G.sqrt() {
             v_late = v_late.max(max_speed(s));
         }
-        leak = leak.max(penetration(s, [0.0, 0.0], [2.0, 1.5]));
+        leak = leak.max(penetration(s, inside.0, inside.1));
         true
     })
     .unwrap_or_else(|e| panic!("{e}"));
-    // Bottom pressure: the worst bottom-layer particle against ρ0 g (H − y).
-    let scale = RHO0 * G * 1.0;
     let p = sim.pressure();
+    let dx = case.spec.resolution.dx;
+    let hydrostatic = |i: usize| p_top + RHO0 * G * (1.0 - sim.particles.x[i][1]);
     let bottom = (0..sim.particles.fluid_count())
         .filter(|&i| sim.particles.x[i][1] < dx)
-        .map(|i| (p[i] - RHO0 * G * (1.0 - sim.particles.x[i][1])).abs() / scale)
+        .map(|i| (p[i] - hydrostatic(i)).abs() / (RHO0 * G))
         .fold(0.0, f64::max);
-    let mass = sim.diagnostics().mass;
-    eprintln!(
-        "{flux}: bottom-layer pressure error / ρ0gH = {bottom:.4}, max |v| after start-up / √(gH) = {:.2e}, penetration {:.2e}, mass drift {:.1e}",
-        v_late / G.sqrt(),
+    let floor = (sim.particles.fluid_count()..sim.particles.len())
+        .filter(|&i| {
+            let x = sim.particles.x[i];
+            x[1] < 0.0 && x[0] > inside.0[0] && x[0] < inside.1[0]
+        })
+        .map(|i| (p[i] - hydrostatic(i)).abs() / (RHO0 * G))
+        .fold(0.0, f64::max);
+    let rest = Rest {
+        bottom,
+        v_late,
         leak,
-        (mass - m0) / m0
+        mass: (sim.diagnostics().mass - m0) / m0,
+    };
+    (rest, floor)
+}
+
+impl Rest {
+    fn report(&self, what: &str) {
+        eprintln!(
+            "{what}: bottom-layer pressure error / ρ0gH = {:.4}, max |v| after start-up / √(gH) = {:.2e}, penetration {:.2e}, mass drift {:.1e}",
+            self.bottom,
+            self.v_late / G.sqrt(),
+            self.leak,
+            self.mass
+        );
+    }
+}
+
+/// The hydrostatic tank (CASES §3) with `flux`, H/Δx = 20, to t = 20 √(H/g): bottom pressure,
+/// rest, no penetration, mass.
+fn hydrostatic(flux: &str) {
+    let case = load(
+        "hydrostatic_tank.toml",
+        &overrides(&[&format!("scheme.flux={flux}"), "resolution.dx=0.05"]),
     );
-    assert!(bottom < 0.01, "bottom pressure error {bottom}");
-    assert!(v_late < 1e-3 * G.sqrt(), "max |v| {v_late}");
-    assert!(leak == 0.0, "a fluid particle crossed a wall by {leak}");
-    assert!(((mass - m0) / m0).abs() < 1e-12);
+    let rest = at_rest(&case, ([0.0, 0.0], [2.0, 1.5]), 0.0, 20.0 / G.sqrt());
+    rest.report(flux);
+    assert!(rest.bottom < 0.01, "bottom pressure error {}", rest.bottom);
+    assert!(rest.v_late < 1e-3 * G.sqrt(), "max |v| {}", rest.v_late);
+    assert!(
+        rest.leak == 0.0,
+        "a fluid particle crossed a wall by {}",
+        rest.leak
+    );
+    assert!(rest.mass.abs() < 1e-12);
+}
+
+/// A water layer H = 1 deep at rest (H/Δx = 20) on the floor of a channel periodic in x: the
+/// hydrostatic tank without its side walls.
+fn channel_layer(flux: &str) -> sphale_core::case::Case {
+    let text = format!(
+        r#"
+dimension = 2
+[domain]
+min = [0.0, -0.2]
+max = [2.0, 1.5]
+periodic = [true, false]
+[resolution]
+dx = 0.05
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 31.32
+[gravity]
+g = [0.0, -9.81]
+[scheme]
+flux = "{flux}"
+transport = "shifting"
+transported = "upwind_muscl"
+[time]
+end = 1.0
+[[fluid]]
+min = [0.0, 0.0]
+max = [2.0, 1.0]
+profile = {{ type = "hydrostatic", surface = 1.0 }}
+[[wall]]
+type = "block"
+min = [0.0, -0.2]
+max = [2.0, 0.0]
+"#
+    );
+    sphale_core::case::Case::from_text(&text, "<channel>", None, &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The layer at rest, γ-SPH-ALE, to `end`: CASES §3's goals without side walls.
+fn channel_layer_at_rest(end: f64) {
+    let inside = ([f64::NEG_INFINITY, 0.0], [f64::INFINITY, 1.5]);
+    let rest = at_rest(&channel_layer("gamma"), inside, 0.0, end);
+    rest.report("channel layer, gamma");
+    assert!(rest.bottom < 0.01, "bottom pressure error {}", rest.bottom);
+    assert!(rest.v_late < 1e-3 * G.sqrt(), "max |v| {}", rest.v_late);
+    assert!(
+        rest.leak == 0.0,
+        "a fluid particle crossed the floor by {}",
+        rest.leak
+    );
+    assert!(rest.mass.abs() < 1e-12);
+}
+
+/// The floor, the free surface and the well-balanced γ term (potential Φ − g·x, SCHEME
+/// §10.10) hold the layer at rest to t = 10 √(H/g). Measured: max |v| 6.8e-4 √(gH) at
+/// t = 2 s (goal 1e-3; MUSCL-HLLC 2.7e-3).
+#[test]
+fn a_layer_on_a_channel_floor_stays_at_rest() {
+    channel_layer_at_rest(10.0 / G.sqrt());
+}
+
+/// The same to CASES §3's t = 20 √(H/g). Fails today: from t ≈ 3.4 s = 11 √(H/g) a
+/// particle-scale mode (vertical velocity alternating from particle to particle along the
+/// second surface layer) grows, kinetic energy ×3600 by t = 4 s at h/Δx = 1.33; at h/Δx = 2 it
+/// appears later (t ≈ 6 s).
+#[test]
+#[ignore = "open: a particle-scale mode grows under the free surface"]
+fn a_layer_on_a_channel_floor_stays_at_rest_to_20_time_units() {
+    channel_layer_at_rest(20.0 / G.sqrt());
+}
+
+/// A closed 1 × 1 tank filled to the lid, pressurised (background pressure ρ0 g H), shifted
+/// transport, h/Δx = 2: the fluid must stay at rest to SCHEME §10.10's |v| < 1e-6 c0 with both
+/// fluxes. Measured max |v| ≈ 2e-7 c0 (γ) and 8e-8 c0 (HLLC). Two things broke it before: the
+/// walls' pressure floor at p(ρ0) (now min(p(ρ0), 0)) clipped the lid's pressure, and at
+/// h/Δx = 1.33 γ-SPH-ALE with moving particles lets the square lattice next to the side walls
+/// rearrange (kinetic energy ×500 per 0.5 s; README, "Walls").
+#[test]
+fn a_closed_pressurised_tank_stays_at_rest() {
+    for flux in ["gamma", "hllc"] {
+        let text = format!(
+            r#"
+dimension = 2
+[domain]
+min = [-0.2, -0.2]
+max = [1.2, 1.2]
+[resolution]
+dx = 0.05
+h_over_dx = 2.0
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 31.32
+background_pressure = 9810.0
+[gravity]
+g = [0.0, -9.81]
+[scheme]
+flux = "{flux}"
+transport = "shifting"
+[time]
+end = 1.0
+[[fluid]]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+profile = {{ type = "hydrostatic", surface = 1.0 }}
+[[wall]]
+type = "tank"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+"#
+        );
+        let case = sphale_core::case::Case::from_text(&text, "<closed tank>", None, &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let c0 = 31.32;
+        let (rest, wall) =
+            at_rest_with_walls(&case, ([0.0, 0.0], [1.0, 1.0]), 9810.0, 10.0 / G.sqrt());
+        // The floor's particles show the hydrostatic pressure extrapolated onto them.
+        assert!(wall < 0.01, "{flux}: floor pressure error / ρ0gH = {wall}");
+        rest.report(&format!("closed tank, {flux}"));
+        assert!(
+            rest.bottom < 0.01,
+            "{flux}: bottom pressure error {}",
+            rest.bottom
+        );
+        assert!(
+            rest.v_late < 1e-6 * c0,
+            "{flux}: max |v| / c0 = {}",
+            rest.v_late / c0
+        );
+        assert!(
+            rest.leak == 0.0,
+            "{flux}: a fluid particle crossed a wall by {}",
+            rest.leak
+        );
+        assert!(rest.mass.abs() < 1e-12);
+    }
 }
 
 /// CASES §3 with MUSCL-HLLC. It fails today: the bottom pressure is right but the fluid next to

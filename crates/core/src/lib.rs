@@ -27,6 +27,7 @@ pub mod renormalisation;
 pub mod scheme;
 pub mod simulation;
 pub mod transport;
+pub mod viscosity;
 pub mod walls;
 
 pub use domain::Domain;

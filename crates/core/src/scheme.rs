@@ -12,6 +12,7 @@ use crate::kernel::{Kernel, SmoothingKernel};
 use crate::neighbors::NeighbourList;
 use crate::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
 use crate::transport::{TransportInput, TransportVelocity};
+use crate::viscosity::Viscosity;
 use crate::walls::{Walls, wall_gradient};
 use crate::{Domain, Matrix, Vector};
 use rayon::prelude::*;
@@ -47,11 +48,14 @@ pub struct Workspace<const D: usize> {
     exchange_upper: Vec<(PairFlux<D>, f64)>,
 }
 
-/// Physics a case switches on; applied per particle, so absent terms cost nothing per pair.
+/// Physics a case switches on beyond the inviscid fluid; each is applied once per particle or
+/// in its own pass, so an absent term costs nothing per pair.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct BodyForce<const D: usize> {
+pub struct Physics<const D: usize> {
     /// Gravity g, if any.
     pub gravity: Option<Vector<D>>,
+    /// Laminar viscosity, if any.
+    pub viscosity: Option<Viscosity>,
 }
 
 /// The fluid right-hand side for kernel `K`, EOS `E`, flux `F` and pair gradient `A`.
@@ -65,7 +69,7 @@ pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
     /// B_i falls back to the identity below this λ_min (SCHEME §12 F8).
     pub lambda_clamp: f64,
     /// Body forces.
-    pub body: BodyForce<D>,
+    pub body: Physics<D>,
     /// Solid-wall particles (none for most periodic or free-surface cases).
     pub walls: Walls<D>,
     _gradient: PhantomData<A>,
@@ -84,7 +88,7 @@ where
         eos: E,
         flux: F,
         lambda_clamp: f64,
-        body: BodyForce<D>,
+        body: Physics<D>,
         walls: Walls<D>,
     ) -> Self {
         Self {
@@ -163,6 +167,16 @@ where
             .prepare(&self.eos, &mut ws.fields, &state.x, self.body.gravity);
         self.pair_fluxes(state, ws);
         info.dt_rho = self.gather(state, ws, rates, fluid);
+        if let Some(viscosity) = &self.body.viscosity {
+            viscosity.add(
+                self.kernel.h(),
+                &state.omega,
+                &ws.fields,
+                &ws.neighbours,
+                &ws.kernel,
+                &mut rates.momentum[..fluid],
+            );
+        }
         (info, dt)
     }
 

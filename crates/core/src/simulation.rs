@@ -35,6 +35,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     fn smoothing_length(&self) -> f64;
     /// Gravity, if the case has it.
     fn gravity(&self) -> Option<Vector<D>>;
+    /// The viscous step limit, if the case has viscosity.
+    fn viscous_step_limit(&self) -> Option<f64>;
     /// Kernel value W(r, h).
     fn kernel_value(&self, r: f64) -> f64;
 }
@@ -83,6 +85,10 @@ where
     fn gravity(&self) -> Option<Vector<D>> {
         self.scheme.body.gravity
     }
+    fn viscous_step_limit(&self) -> Option<f64> {
+        let h = self.scheme.kernel.h();
+        self.scheme.body.viscosity.map(|v| v.step_limit(h))
+    }
     fn kernel_value(&self, r: f64) -> f64 {
         self.scheme.kernel.value(r)
     }
@@ -129,6 +135,7 @@ struct StepChoice {
     control: TimeStepControl,
     h: f64,
     gravity: Option<f64>,
+    viscous: Option<f64>,
     dt_rho: f64,
     remaining: f64,
 }
@@ -143,6 +150,9 @@ impl StepChoice {
         };
         if let Some(g) = self.gravity.filter(|&g| g > 0.0) {
             dt = dt.min(0.25 * (self.h / g).sqrt());
+        }
+        if let Some(limit) = self.viscous {
+            dt = dt.min(limit);
         }
         if let Some(cap) = c.max_dt {
             dt = dt.min(cap);
@@ -333,6 +343,7 @@ impl<const D: usize> Simulation<D> {
             control: self.control,
             h: self.engine.smoothing_length(),
             gravity: self.engine.gravity().map(|g| g.norm()),
+            viscous: self.engine.viscous_step_limit(),
             dt_rho: self.dt_rho,
             remaining: t_max - self.time,
         };
@@ -396,6 +407,14 @@ impl<const D: usize> Simulation<D> {
         p.v.par_iter_mut()
             .enumerate()
             .for_each(|(i, v)| *v = u.momentum[i] / u.mass[i]);
+        // Walls have no state of their own: they show what the step's last evaluation
+        // extrapolated onto them (crate::walls), so output and probes see the wall pressure.
+        let fluid = p.fluid_count();
+        let f = &self.engine.workspace().fields;
+        if fluid < p.len() && f.rho.len() == p.len() {
+            p.rho[fluid..].copy_from_slice(&f.rho[fluid..]);
+            p.v[fluid..].copy_from_slice(&f.v[fluid..]);
+        }
     }
 
     /// The first particle whose new state is not physical, with the quantity and value.

@@ -22,11 +22,13 @@
 //! coupling is undamped and forward Euler amplifies it (the hydrostatic tank's KE grew ×10 per
 //! 0.2 s). Walls are at rest (v_wall = 0).
 //!
-//! Walls never pull on the fluid: p_w and p* are floored at the EOS's free-surface pressure
-//! p(ρ0). Without the floor, wall particles above a free surface extrapolate a negative
-//! hydrostatic pressure and pull the contact line up the wall (seen in the hydrostatic tank),
-//! and a jet leaving a wall would be held by a suction of order ρ c |v_n| — the "sticky wall"
-//! of many SPH codes.
+//! Walls never pull on the fluid: p_w and p* are floored at min(p(ρ0), 0) — the free-surface
+//! pressure of a free-surface EOS, zero for one with a background pressure. Without the floor,
+//! wall particles above a free surface extrapolate a negative hydrostatic pressure and pull the
+//! contact line up the wall (seen in the hydrostatic tank), and a jet leaving a wall would be
+//! held by a suction of order ρ c |v_n| — the "sticky wall" of many SPH codes. In a closed,
+//! pressurised tank the pressure near the lid is legitimately below p(ρ0); a floor at p(ρ0)
+//! clipped it there, and the tank at rest started to circulate from its top corners.
 
 use crate::eos::EquationOfState;
 use crate::fields::{Fields, PairKernel};
@@ -52,7 +54,7 @@ pub struct Walls<const D: usize> {
     pub normal: Vec<Vector<D>>,
     /// Slip condition, per wall particle.
     pub slip: Vec<Slip>,
-    /// The least pressure a wall exerts: the EOS's free-surface pressure p(ρ0).
+    /// The least pressure a wall exerts: min(p(ρ0), 0) (see the module notes).
     pub p_floor: f64,
 }
 

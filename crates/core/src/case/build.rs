@@ -17,9 +17,10 @@ use crate::kernel::{CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4
 use crate::particles::{ParticleKind, Particles};
 use crate::renormalisation::lattice_surface_lambdas;
 use crate::renormalisation::{Plain, Symmetric};
-use crate::scheme::{BodyForce, FluidScheme};
+use crate::scheme::{FluidScheme, Physics};
 use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
 use crate::transport::{Eulerian, Lagrangian, Shifting, TransportVelocity, Xsph};
+use crate::viscosity::Viscosity;
 use crate::walls::Walls;
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -222,8 +223,9 @@ fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>
 ) -> Box<dyn Engine<D>> {
     let s = &case.spec;
     let kernel = SmoothingKernel::<K, D>::new(s.resolution.h_over_dx * s.resolution.dx);
-    let body = BodyForce {
+    let body = Physics {
         gravity: s.gravity.as_ref().map(|g| vector(&g.g)),
+        viscosity: s.viscosity.as_ref().map(|v| Viscosity { nu: v.nu }),
     };
     let clamp = s.scheme.renormalisation_clamp;
     if s.scheme.renormalisation {
@@ -317,10 +319,11 @@ fn fill<const D: usize, E: EquationOfState>(
         first: particles.len(),
         normal: Vec::new(),
         slip: Vec::new(),
-        p_floor: eos.pressure(eos.reference_density()),
+        p_floor: eos.pressure(eos.reference_density()).min(0.0),
     };
+    let periodic = std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a]));
     for wall in &s.wall {
-        for w in wall_particles::<D>(wall, s.resolution.dx, layers) {
+        for w in wall_particles::<D>(wall, s.resolution.dx, layers, periodic) {
             let zero = Vector::<D>::zeros();
             particles.push(
                 w.x,

@@ -28,6 +28,8 @@ pub struct CaseSpec {
     pub time: TimeSpec,
     /// Gravity (absent: none).
     pub gravity: Option<GravitySpec>,
+    /// Laminar viscosity (absent: inviscid).
+    pub viscosity: Option<ViscositySpec>,
     /// Blocks of fluid particles.
     #[serde(default)]
     pub fluid: Vec<FluidSpec>,
@@ -371,6 +373,14 @@ pub enum IntegratorKind {
 pub struct GravitySpec {
     /// Acceleration vector.
     pub g: Vec<f64>,
+}
+
+/// `[viscosity]`: laminar (Morris) viscosity.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySpec {
+    /// Kinematic viscosity ν [m²/s] (water 1e-6).
+    pub nu: f64,
 }
 
 /// One `[[fluid]]` block: a box filled on a lattice at spacing Δx.

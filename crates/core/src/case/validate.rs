@@ -234,6 +234,13 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     if let Some(g) = &s.gravity {
         c.vector("gravity.g", &g.g)?;
     }
+    if let Some(v) = &s.viscosity {
+        c.positive(
+            "viscosity.nu",
+            v.nu,
+            "the kinematic viscosity (m²/s; water 1e-6)",
+        )?;
+    }
     let mut total = 0usize;
     for (b, f) in s.fluid.iter().enumerate() {
         total = total.saturating_add(check_block(&c, b, f)?);
@@ -266,13 +273,21 @@ fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseErro
                 ),
             ));
         }
+        // A block may run along a periodic axis (the floor of a periodic channel) if it spans
+        // the whole period; a tank always has faces there.
         if s.domain.periodic.as_ref().is_some_and(|p| p[a]) {
-            return Err(c.fail(
-                &format!("wall.{w}"),
-                format!(
-                    "axis {a} is periodic; walls need open axes (drop it from domain.periodic)"
-                ),
-            ));
+            let spans = matches!(wall, WallSpec::Block { .. })
+                && (min[a] - s.domain.min[a]).abs() < 1e-9 * s.resolution.dx
+                && (max[a] - s.domain.max[a]).abs() < 1e-9 * s.resolution.dx;
+            if !spans {
+                return Err(c.fail(
+                    &format!("wall.{w}"),
+                    format!(
+                        "axis {a} is periodic: only a block spanning the whole domain along it (min[{a}] = {}, max[{a}] = {}) may lie there; drop the axis from domain.periodic or span the block",
+                        s.domain.min[a], s.domain.max[a]
+                    ),
+                ));
+            }
         }
     }
     if let WallSpec::Tank { open, .. } = wall

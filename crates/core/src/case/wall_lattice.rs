@@ -15,11 +15,13 @@ pub(super) struct WallParticle<const D: usize> {
 
 /// The particles of `wall`, `layers` deep behind its surface, spacing as close to `dx` as the
 /// box allows (the same rule as the fluid blocks, so a fluid block filling a tank's inside
-/// lines up with its walls).
+/// lines up with its walls). Along a `periodic` axis a block spans the whole domain (checked
+/// by the validation), so its two faces there are no surfaces and give no normals.
 pub(super) fn wall_particles<const D: usize>(
     wall: &WallSpec,
     dx: f64,
     layers: usize,
+    periodic: [bool; D],
 ) -> Vec<WallParticle<D>> {
     let (min, max, slip) = match wall {
         WallSpec::Tank { min, max, slip, .. } | WallSpec::Block { min, max, slip } => {
@@ -69,7 +71,7 @@ pub(super) fn wall_particles<const D: usize>(
             // Inside a block: out through its nearest face.
             WallSpec::Block { .. } => {
                 let (mut best, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
-                for a in 0..D {
+                for a in (0..D).filter(|&a| !periodic[a]) {
                     for (depth, sign) in [(x[a] - lo[a], -1.0), (hi[a] - x[a], 1.0)] {
                         if depth < best {
                             best = depth;
@@ -122,7 +124,7 @@ mod tests {
 
     #[test]
     fn closed_tank_is_a_shell_of_whole_layers() {
-        let w = wall_particles::<2>(&tank(vec![]), 0.1, 3);
+        let w = wall_particles::<2>(&tank(vec![]), 0.1, 3, [false; 2]);
         // (10 + 6) × (5 + 6) lattice minus the 10 × 5 inside.
         assert_eq!(w.len(), 16 * 11 - 50);
         for p in &w {
@@ -146,7 +148,7 @@ mod tests {
 
     #[test]
     fn open_top_has_no_lid() {
-        let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3);
+        let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, [false; 2]);
         assert_eq!(w.len(), 16 * 8 - 50);
         assert!(w.iter().all(|p| p.x[1] < 0.5));
     }
@@ -158,7 +160,7 @@ mod tests {
             max: vec![0.4, 0.2],
             slip: SlipKind::NoSlip,
         };
-        let w = wall_particles::<2>(&b, 0.1, 3);
+        let w = wall_particles::<2>(&b, 0.1, 3, [false; 2]);
         assert_eq!(w.len(), 8);
         let left = w
             .iter()
@@ -166,5 +168,13 @@ mod tests {
             .unwrap();
         assert_eq!(left.normal, Vector::<2>::new(-1.0, 0.0));
         assert!(w.iter().all(|p| p.slip == Slip::NoSlip));
+        // A floor of a channel periodic in x: every normal is vertical.
+        let floor = wall_particles::<2>(&b, 0.1, 3, [true, false]);
+        let up = floor.iter().filter(|p| p.x[1] > 0.1).count();
+        assert!(up > 0);
+        for p in &floor {
+            let expected = if p.x[1] > 0.1 { 1.0 } else { -1.0 };
+            assert_eq!(p.normal, Vector::<2>::new(0.0, expected), "at {:?}", p.x);
+        }
     }
 }

@@ -1,0 +1,58 @@
+//! Laminar viscosity: the Morris, Fox & Zhu (1997) pair term, in the volume form of SPH-ALE,
+//!
+//!   d(m_i v_i)/dt += Σ_j ω_i ω_j (μ_i + μ_j) (r_ij·∇_i W_ij) / (r_ij² + 0.01 h²) (v_i − v_j),
+//!
+//! with μ = ρ ν for the case's kinematic viscosity ν. The pair term is antisymmetric, so
+//! momentum is conserved to round-off, and r_ij·∇_i W_ij < 0 makes it dissipate kinetic energy.
+//! It is second-order accurate for the Laplacian on a regular set and does not need
+//! second derivatives of the kernel. Wall particles enter with the velocity `crate::walls`
+//! mirrors onto them: −v̄ for no-slip walls (the wall friction), the tangential part kept for
+//! free-slip ones (no friction).
+//!
+//! The term runs as its own pass over the neighbour list, only when the case has a
+//! `[viscosity]` table: an inviscid case does not pay for it in the pair loop.
+
+use crate::Vector;
+use crate::fields::{Fields, PairKernel};
+use crate::neighbors::NeighbourList;
+use rayon::prelude::*;
+
+/// Kinematic viscosity ν [m²/s].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viscosity {
+    /// ν.
+    pub nu: f64,
+}
+
+impl Viscosity {
+    /// Adds the viscous momentum rates of the first `fluid` particles to `momentum`; the
+    /// regularisation 0.01 h² keeps the term finite for close pairs.
+    pub fn add<const D: usize>(
+        &self,
+        h: f64,
+        omega: &[f64],
+        f: &Fields<D>,
+        nl: &NeighbourList<D>,
+        kern: &PairKernel<D>,
+        momentum: &mut [Vector<D>],
+    ) {
+        let eta2 = 0.01 * h * h;
+        momentum.par_iter_mut().enumerate().for_each(|(i, dq)| {
+            let mut sum = Vector::<D>::zeros();
+            nl.for_each(i, |nb| {
+                let pair = &nl.pairs[nb.pair];
+                // rij·grad is the same from either end (both flip with the sign).
+                let r_dot_grad = pair.rij.dot(&kern.grad[nb.pair]);
+                let mu = self.nu * (f.rho[i] + f.rho[nb.j]);
+                sum += (f.v[i] - f.v[nb.j])
+                    * (omega[nb.j] * mu * r_dot_grad / (pair.r * pair.r + eta2));
+            });
+            *dq += sum * omega[i];
+        });
+    }
+
+    /// The viscous step limit Δt ≤ 0.125 h²/ν (Morris et al. 1997).
+    pub fn step_limit(&self, h: f64) -> f64 {
+        0.125 * h * h / self.nu
+    }
+}
