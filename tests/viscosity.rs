@@ -93,15 +93,10 @@ fn erf(x: f64) -> f64 {
     (1.0 - poly * (-x * x).exp()).copysign(x)
 }
 
-/// Stokes' first problem between two no-slip plates of a channel periodic in x (walls are
-/// blocks spanning the period): fluid moving at U next to plates at rest develops
-/// u = U erf(y / (2√(νt))) at each plate while the layers are thin. At t = 0.5 with ν = 0.01
-/// (layer 2√(νt) = 0.14, 5.7 Δx) every row's mean velocity lies within 3 % of U of it: the
-/// no-slip wall particles (mirrored velocity −v̄) put the wall where the geometry says.
-#[test]
-fn a_no_slip_plate_drags_the_fluid_like_stokes_first_problem() {
-    let nu: f64 = 0.01;
-    let t: f64 = 0.5;
+/// A channel periodic in x between two plates (walls are blocks spanning the period), fluid
+/// moving at U, ν = 0.01, run to `t` with plates of the given `slip`: the mean x-velocity of
+/// each of the 40 rows of the initial lattice (particles move by < 0.01 Δx).
+fn channel_rows(slip: &str, nu: f64, t: f64) -> Vec<(f64, f64)> {
     let text = format!(
         r#"
 dimension = 2
@@ -130,36 +125,59 @@ velocity = [{U}, 0.0]
 type = "block"
 min = [0.0, -0.2]
 max = [1.0, 0.0]
-slip = "no_slip"
+slip = "{slip}"
 [[wall]]
 type = "block"
 min = [0.0, 1.0]
 max = [1.0, 1.2]
-slip = "no_slip"
+slip = "{slip}"
 "#
     );
-    let case = Case::from_text(&text, "<stokes>", None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let case = Case::from_text(&text, "<channel>", None, &[]).unwrap_or_else(|e| panic!("{e}"));
     let mut sim = build_2d(&case, 2);
     common::run_to(&mut sim, t);
-    let delta = 2.0 * (nu * t).sqrt();
-    let exact = |y: f64| U * erf(y / delta) * erf((1.0 - y) / delta);
-    // Row means (rows of the initial lattice; particles move by < 0.01 Δx).
     let p = &sim.particles;
     let n = p.fluid_count();
-    let mut worst: f64 = 0.0;
-    for row in 0..40 {
-        let y = (row as f64 + 0.5) * 0.025;
-        let members: Vec<usize> = (0..n).filter(|&i| (p.x[i][1] - y).abs() < 0.0125).collect();
-        let mean = members.iter().map(|&i| p.v[i][0]).sum::<f64>() / members.len() as f64;
-        worst = worst.max((mean - exact(y)).abs() / U);
-        if row < 8 {
-            eprintln!(
-                "y = {y:.4}: u/U = {:.4}, exact {:.4}",
-                mean / U,
-                exact(y) / U
-            );
-        }
+    (0..40)
+        .map(|row| {
+            let y = (row as f64 + 0.5) * 0.025;
+            let members: Vec<usize> = (0..n).filter(|&i| (p.x[i][1] - y).abs() < 0.0125).collect();
+            let mean = members.iter().map(|&i| p.v[i][0]).sum::<f64>() / members.len() as f64;
+            (y, mean)
+        })
+        .collect()
+}
+
+/// Stokes' first problem: fluid moving at U next to no-slip plates at rest develops
+/// u = U erf(y / (2√(νt))) at each plate while the layers are thin. At t = 0.5 with ν = 0.01
+/// (layer 2√(νt) = 0.14, 5.7 Δx) every row's mean velocity lies within 3 % of U of it
+/// (measured 1.4 %): the no-slip wall particles (mirrored velocity −v̄) put the wall where the
+/// geometry says.
+#[test]
+fn a_no_slip_plate_drags_the_fluid_like_stokes_first_problem() {
+    let (nu, t) = (0.01f64, 0.5f64);
+    let delta = 2.0 * (nu * t).sqrt();
+    let exact = |y: f64| U * erf(y / delta) * erf((1.0 - y) / delta);
+    let rows = channel_rows("no_slip", nu, t);
+    for &(y, u) in &rows[..8] {
+        eprintln!("y = {y:.4}: u/U = {:.4}, exact {:.4}", u / U, exact(y) / U);
     }
+    let worst = rows
+        .iter()
+        .map(|&(y, u)| (u - exact(y)).abs() / U)
+        .fold(0.0, f64::max);
     eprintln!("Stokes layer: worst row |u − u_exact| / U = {worst:.4}");
     assert!(worst < 0.03, "worst row error {worst}");
+}
+
+/// The same channel with free-slip plates: no friction, every row keeps U within 0.5 %.
+#[test]
+fn a_free_slip_plate_does_not_drag() {
+    let rows = channel_rows("free", 0.01, 0.5);
+    let worst = rows
+        .iter()
+        .map(|&(_, u)| (u - U).abs() / U)
+        .fold(0.0, f64::max);
+    eprintln!("free-slip channel: worst row |u − U| / U = {worst:.5}");
+    assert!(worst < 0.005, "worst row error {worst}");
 }
