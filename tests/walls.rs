@@ -101,7 +101,9 @@ fn at_rest_with_walls(
 }
 
 impl Rest {
-    fn report(&self, what: &str) {
+    /// Prints the measures, then asserts CASES §3's goals with `v_max` as the speed limit:
+    /// bottom pressure within 1 % of ρ0gH, no wall crossed, mass to 1e-12.
+    fn check(&self, what: &str, v_max: f64) {
         eprintln!(
             "{what}: bottom-layer pressure error / ρ0gH = {:.4}, max |v| after start-up / √(gH) = {:.2e}, penetration {:.2e}, mass drift {:.1e}",
             self.bottom,
@@ -109,6 +111,22 @@ impl Rest {
             self.leak,
             self.mass
         );
+        assert!(
+            self.bottom < 0.01,
+            "{what}: bottom pressure error {}",
+            self.bottom
+        );
+        assert!(
+            self.v_late < v_max,
+            "{what}: max |v| {} (limit {v_max})",
+            self.v_late
+        );
+        assert!(
+            self.leak == 0.0,
+            "{what}: a fluid particle crossed a wall by {}",
+            self.leak
+        );
+        assert!(self.mass.abs() < 1e-12, "{what}: mass drift {}", self.mass);
     }
 }
 
@@ -120,15 +138,7 @@ fn hydrostatic(flux: &str) {
         &overrides(&[&format!("scheme.flux={flux}"), "resolution.dx=0.05"]),
     );
     let rest = at_rest(&case, ([0.0, 0.0], [2.0, 1.5]), 0.0, 20.0 / G.sqrt());
-    rest.report(flux);
-    assert!(rest.bottom < 0.01, "bottom pressure error {}", rest.bottom);
-    assert!(rest.v_late < 1e-3 * G.sqrt(), "max |v| {}", rest.v_late);
-    assert!(
-        rest.leak == 0.0,
-        "a fluid particle crossed a wall by {}",
-        rest.leak
-    );
-    assert!(rest.mass.abs() < 1e-12);
+    rest.check(flux, 1e-3 * G.sqrt());
 }
 
 /// A water layer H = 1 deep at rest (H/Δx = 20) on the floor of a channel periodic in x: the
@@ -173,15 +183,7 @@ max = [2.0, 0.0]
 fn channel_layer_at_rest(end: f64) {
     let inside = ([f64::NEG_INFINITY, 0.0], [f64::INFINITY, 1.5]);
     let rest = at_rest(&channel_layer("gamma"), inside, 0.0, end);
-    rest.report("channel layer, gamma");
-    assert!(rest.bottom < 0.01, "bottom pressure error {}", rest.bottom);
-    assert!(rest.v_late < 1e-3 * G.sqrt(), "max |v| {}", rest.v_late);
-    assert!(
-        rest.leak == 0.0,
-        "a fluid particle crossed the floor by {}",
-        rest.leak
-    );
-    assert!(rest.mass.abs() < 1e-12);
+    rest.check("channel layer, gamma", 1e-3 * G.sqrt());
 }
 
 /// The floor, the free surface and the well-balanced γ term (potential Φ − g·x, SCHEME
@@ -249,23 +251,8 @@ max = [1.0, 1.0]
             at_rest_with_walls(&case, ([0.0, 0.0], [1.0, 1.0]), 9810.0, 10.0 / G.sqrt());
         // The floor's particles show the hydrostatic pressure extrapolated onto them.
         assert!(wall < 0.01, "{flux}: floor pressure error / ρ0gH = {wall}");
-        rest.report(&format!("closed tank, {flux}"));
-        assert!(
-            rest.bottom < 0.01,
-            "{flux}: bottom pressure error {}",
-            rest.bottom
-        );
-        assert!(
-            rest.v_late < 1e-6 * c0,
-            "{flux}: max |v| / c0 = {}",
-            rest.v_late / c0
-        );
-        assert!(
-            rest.leak == 0.0,
-            "{flux}: a fluid particle crossed a wall by {}",
-            rest.leak
-        );
-        assert!(rest.mass.abs() < 1e-12);
+        // SCHEME §10.10's limit, 1e-6 c0.
+        rest.check(&format!("closed tank, {flux}"), 1e-6 * c0);
     }
 }
 
