@@ -337,6 +337,61 @@ fn bad_wall_is_refused() {
     );
 }
 
+#[test]
+fn bad_mirror_wall_is_refused() {
+    let open = ["--set", "domain.periodic=[false, false]"];
+    let plane = |points: &str| format!("[[wall]]\ntype = \"plane\"\nthrough = {points}\n");
+    // The fluid fills [0, 1]²: a plane through the middle has fluid on both sides.
+    let text = format!("{GOOD}{}", plane("[[0.5, 0.0], [0.5, 1.0]]"));
+    assert_refused(
+        "plane-across",
+        &text,
+        &open,
+        &["wall.0.through", "both sides"],
+    );
+    let text = format!("{GOOD}{}", plane("[[0.0, 0.0], [0.0, 0.0]]"));
+    assert_refused(
+        "plane-point",
+        &text,
+        &open,
+        &["wall.0.through", "do not span a plane"],
+    );
+    let text = format!("{GOOD}{}", plane("[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]"));
+    assert_refused("plane-3", &text, &open, &["wall.0.through", "2 points"]);
+    // Along a periodic axis the plane would cut the period.
+    let text = format!("{GOOD}{}", plane("[[0.0, 0.0], [0.0, 1.0]]"));
+    assert_refused(
+        "plane-periodic",
+        &text,
+        &["--set", "domain.periodic=[true, false]"],
+        &["wall.0.through", "periodic axis 0"],
+    );
+    // Mirror images tile right-angled corners only.
+    let text = format!(
+        "{GOOD}{}{}",
+        plane("[[0.0, 0.0], [0.0, 1.0]]"),
+        plane("[[-1.0, 0.0], [0.0, -1.0]]")
+    );
+    assert_refused(
+        "plane-angle",
+        &text,
+        &open,
+        &["wall.1", "45.0°", "right-angled"],
+    );
+    let text = format!(
+        "{GOOD}{}",
+        "[[wall]]\ntype = \"tank\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\nmodel = \"ghost\"\n"
+    );
+    assert_refused("tank-model", &text, &open, &["wall", "ghost"]);
+    // β belongs to the γ flux.
+    assert_refused(
+        "beta-hllc",
+        GOOD,
+        &["--set", "scheme.beta=1"],
+        &["scheme.beta", "γ flux"],
+    );
+}
+
 /// The monitor's front and height columns follow the fluid, and walls never count as fluid.
 #[test]
 fn monitor_front_and_height() {

@@ -20,12 +20,18 @@ struct Patch {
 /// Runs the patch with `flux` at Mach number `mach` and L/Δx = `res` to tω = `end`, sampling
 /// the Shepard centre pressure (in units of ρ0 ω² L²) after every step.
 fn patch(flux: &str, mach: f64, res: f64, end: f64) -> Patch {
-    let overrides = [
+    patch_with(flux, mach, res, end, &[])
+}
+
+/// `patch` with more overrides.
+fn patch_with(flux: &str, mach: f64, res: f64, end: f64, extra: &[&str]) -> Patch {
+    let mut overrides = vec![
         format!("scheme.flux={flux}"),
         format!("eos.c0={}", 1.0 / mach),
         format!("resolution.dx={}", 1.0 / res),
         format!("time.end={end}"),
     ];
+    overrides.extend(extra.iter().map(|s| s.to_string()));
     let mut sim = build_2d(&load("rotating_patch.toml", &overrides), 2);
     let start = sim.diagnostics();
     let centre = [Vector::<2>::zeros()];
@@ -73,6 +79,31 @@ fn closest_bulk_pair(sim: &sphale_core::simulation::Simulation<2>, dx: f64) -> f
 
 /// p(0, 0, 0) of the Fourier-series initial pressure, in units of ρ0 ω² L² (CASES §2).
 const P0: f64 = -0.147343;
+
+/// The velocity-residual dissipation (scheme.beta, crate::flux::gamma) scales with the flow
+/// speed, not c: what it takes from the patch must not depend on the Mach number, where a
+/// Riemann-type ρc̄|Δv| term takes ~10× more at M = 0.01 than at M = 0.1. Measured at
+/// L/Δx = 25, tω = 0.5, β = 10: +0.318 % (M = 0.1) and +0.355 % (M = 0.01) of the initial
+/// kinetic energy beyond the β = 0 loss.
+#[test]
+fn velocity_residual_dissipation_does_not_depend_on_the_mach_number() {
+    let extra_loss = |mach| {
+        let plain = patch("gamma", mach, 25.0, 0.5);
+        let damped = patch_with("gamma", mach, 25.0, 0.5, &["scheme.beta=10"]);
+        eprintln!(
+            "M = {mach}: KE loss {:.3} % (β = 0) → {:.3} % (β = 10)",
+            100.0 * plain.ke_loss,
+            100.0 * damped.ke_loss
+        );
+        damped.ke_loss - plain.ke_loss
+    };
+    let (fast, slow) = (extra_loss(0.1), extra_loss(0.01));
+    assert!(fast > 1e-4, "β = 10 must dissipate: {fast}");
+    assert!(
+        (slow - fast).abs() < 0.25 * fast,
+        "extra loss {slow} at M = 0.01 vs {fast} at M = 0.1"
+    );
+}
 
 #[test]
 fn gamma_sph_ale_is_mach_independent_where_muscl_hllc_freezes() {

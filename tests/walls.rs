@@ -5,6 +5,8 @@
 mod common;
 
 use common::{build_2d, load};
+use sphale_core::Vector;
+use sphale_core::case::ParticleInput;
 use sphale_core::particles::ParticleKind;
 use sphale_core::simulation::Simulation;
 
@@ -15,13 +17,25 @@ fn overrides(items: &[&str]) -> Vec<String> {
     items.iter().map(|s| s.to_string()).collect()
 }
 
+/// `x` in the frame of a tank turned by `angle` about the origin.
+fn tank_frame(x: &Vector<2>, angle: f64) -> Vector<2> {
+    let (s, c) = angle.sin_cos();
+    Vector::<2>::new(c * x[0] + s * x[1], -s * x[0] + c * x[1])
+}
+
 /// Largest distance by which a fluid particle centre has crossed the tank's inside [lo, hi]
 /// (0 when all are inside): a wall that leaks shows here.
 fn penetration(sim: &Simulation<2>, lo: [f64; 2], hi: [f64; 2]) -> f64 {
+    turned_penetration(sim, lo, hi, 0.0)
+}
+
+/// `penetration` of a tank turned by `angle`.
+fn turned_penetration(sim: &Simulation<2>, lo: [f64; 2], hi: [f64; 2], angle: f64) -> f64 {
     let p = &sim.particles;
     let mut worst: f64 = 0.0;
     for (x, kind) in p.x.iter().zip(&p.kind) {
         if *kind == ParticleKind::Fluid {
+            let x = tank_frame(x, angle);
             for a in 0..2 {
                 worst = worst.max(lo[a] - x[a]).max(x[a] - hi[a]);
             }
@@ -55,16 +69,18 @@ fn at_rest(
     p_top: f64,
     end: f64,
 ) -> Rest {
-    at_rest_with_walls(case, inside, p_top, end).0
+    at_rest_with_walls(case, inside, p_top, end, 0.0).0
 }
 
 /// `at_rest`, and the worst pressure error of the wall particles under the fluid (the floor
-/// between the side walls) against the same hydrostatic law, over ρ0gH.
+/// between the side walls) against the same hydrostatic law, over ρ0gH; for a tank turned by
+/// `angle` (heights and the inside measured in its frame).
 fn at_rest_with_walls(
     case: &sphale_core::case::Case,
     inside: ([f64; 2], [f64; 2]),
     p_top: f64,
     end: f64,
+    angle: f64,
 ) -> (Rest, f64) {
     let mut sim = build_2d(case, 2);
     let m0 = sim.diagnostics().mass;
@@ -73,20 +89,21 @@ fn at_rest_with_walls(
         if s.time > 5.0 / G.sqrt() {
             v_late = v_late.max(max_speed(s));
         }
-        leak = leak.max(penetration(s, inside.0, inside.1));
+        leak = leak.max(turned_penetration(s, inside.0, inside.1, angle));
         true
     })
     .unwrap_or_else(|e| panic!("{e}"));
     let p = sim.pressure();
     let dx = case.spec.resolution.dx;
-    let hydrostatic = |i: usize| p_top + RHO0 * G * (1.0 - sim.particles.x[i][1]);
+    let at = |i: usize| tank_frame(&sim.particles.x[i], angle);
+    let hydrostatic = |i: usize| p_top + RHO0 * G * (1.0 - at(i)[1]);
     let bottom = (0..sim.particles.fluid_count())
-        .filter(|&i| sim.particles.x[i][1] < dx)
+        .filter(|&i| at(i)[1] < dx)
         .map(|i| (p[i] - hydrostatic(i)).abs() / (RHO0 * G))
         .fold(0.0, f64::max);
     let floor = (sim.particles.fluid_count()..sim.particles.len())
         .filter(|&i| {
-            let x = sim.particles.x[i];
+            let x = at(i);
             x[1] < 0.0 && x[0] > inside.0[0] && x[0] < inside.1[0]
         })
         .map(|i| (p[i] - hydrostatic(i)).abs() / (RHO0 * G))
@@ -206,13 +223,19 @@ fn a_layer_on_a_channel_floor_stays_at_rest_to_20_time_units() {
 
 /// A closed 1 × 1 tank filled to the lid, pressurised (background pressure ρ0 g H), shifted
 /// transport, h/Δx = 2: the fluid must stay at rest to SCHEME §10.10's |v| < 1e-6 c0 with both
-/// fluxes. Measured max |v| ≈ 2e-7 c0 (γ) and 8e-8 c0 (HLLC). Two things broke it before: the
-/// walls' pressure floor at p(ρ0) (now min(p(ρ0), 0)) clipped the lid's pressure, and at
-/// h/Δx = 1.33 γ-SPH-ALE with moving particles lets the square lattice next to the side walls
-/// rearrange (kinetic energy ×500 per 0.5 s; README, "Walls").
+/// fluxes and both wall models. Measured max |v| ≈ 2e-7 c0 (γ) and 8e-8 c0 (HLLC) with dummy
+/// particles. Two things broke it before: the walls' pressure floor at p(ρ0) (now
+/// min(p(ρ0), 0)) clipped the lid's pressure, and at h/Δx = 1.33 γ-SPH-ALE with moving
+/// particles lets the square lattice next to the side walls rearrange (kinetic energy ×500
+/// per 0.5 s; README, "Walls").
 #[test]
 fn a_closed_pressurised_tank_stays_at_rest() {
-    for flux in ["gamma", "hllc"] {
+    for (flux, model) in [
+        ("gamma", "particles"),
+        ("hllc", "particles"),
+        ("gamma", "mirror"),
+        ("hllc", "mirror"),
+    ] {
         let text = format!(
             r#"
 dimension = 2
@@ -242,17 +265,112 @@ profile = {{ type = "hydrostatic", surface = 1.0 }}
 type = "tank"
 min = [0.0, 0.0]
 max = [1.0, 1.0]
+model = "{model}"
 "#
         );
         let case = sphale_core::case::Case::from_text(&text, "<closed tank>", None, &[])
             .unwrap_or_else(|e| panic!("{e}"));
-        let c0 = 31.32;
-        let (rest, wall) =
-            at_rest_with_walls(&case, ([0.0, 0.0], [1.0, 1.0]), 9810.0, 10.0 / G.sqrt());
-        // The floor's particles show the hydrostatic pressure extrapolated onto them.
+        let (rest, wall) = at_rest_with_walls(
+            &case,
+            ([0.0, 0.0], [1.0, 1.0]),
+            9810.0,
+            10.0 / G.sqrt(),
+            0.0,
+        );
+        // The floor's dummy particles show the hydrostatic pressure extrapolated onto them
+        // (mirror walls have none: their ghosts live for one stage).
         assert!(wall < 0.01, "{flux}: floor pressure error / ρ0gH = {wall}");
         // SCHEME §10.10's limit, 1e-6 c0.
-        rest.check(&format!("closed tank, {flux}"), 1e-6 * c0);
+        rest.check(&format!("closed tank, {flux}, {model} walls"), 1e-6 * C0);
+    }
+}
+
+const C0: f64 = 31.32;
+
+/// The closed pressurised tank turned by 30°, its four walls `plane` mirror walls given by
+/// their corners (normals found by the code), gravity along the turned vertical and the
+/// particles on the turned lattice with the exact hydrostatic Tait density: mirror walls of
+/// any orientation and their corners must hold the fluid at rest like the upright tank.
+#[test]
+fn a_turned_tank_of_plane_mirror_walls_stays_at_rest() {
+    let angle = 30f64.to_radians();
+    let (s, c) = angle.sin_cos();
+    let turn = |x: f64, y: f64| [c * x - s * y, s * x + c * y];
+    let corners = [
+        turn(0.0, 0.0),
+        turn(1.0, 0.0),
+        turn(1.0, 1.0),
+        turn(0.0, 1.0),
+    ];
+    let walls: String = (0..4)
+        .map(|k| {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            format!(
+                "[[wall]]\ntype = \"plane\"\nthrough = [[{}, {}], [{}, {}]]\n",
+                a[0], a[1], b[0], b[1]
+            )
+        })
+        .collect();
+    let dx = 0.05;
+    let (gamma, background) = (7.0, 9810.0);
+    let (mut positions, mut density) = (Vec::new(), Vec::new());
+    for j in 0..20 {
+        for i in 0..20 {
+            let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+            positions.extend(turn(x, y));
+            // Φ(ρ) = c0²/(γ−1) (ρ/ρ0)^(γ−1) for Tait: Φ(ρ) − Φ(ρ0) = g·depth.
+            let depth = 1.0 - y;
+            density.push(
+                RHO0 * (1.0 + (gamma - 1.0) * G * depth / (C0 * C0)).powf(1.0 / (gamma - 1.0)),
+            );
+        }
+    }
+    for flux in ["gamma", "hllc"] {
+        let text = format!(
+            r#"
+dimension = 2
+[domain]
+min = [-0.8, -0.3]
+max = [1.2, 1.7]
+[resolution]
+dx = {dx}
+h_over_dx = 2.0
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = {C0}
+gamma = {gamma}
+background_pressure = {background}
+[gravity]
+g = [{}, {}]
+[scheme]
+flux = "{flux}"
+transport = "shifting"
+[time]
+end = 1.0
+{walls}"#,
+            G * s,
+            -G * c,
+        );
+        let case = sphale_core::case::Case::from_text(&text, "<turned tank>", None, &[])
+            .and_then(|case| {
+                case.with_particles(ParticleInput {
+                    positions: positions.clone(),
+                    velocity: None,
+                    density: Some(density.clone()),
+                    pressure: None,
+                    volume: None,
+                })
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (rest, _) = at_rest_with_walls(
+            &case,
+            ([0.0, 0.0], [1.0, 1.0]),
+            background,
+            10.0 / G.sqrt(),
+            angle,
+        );
+        rest.check(&format!("turned tank, {flux}"), 1e-6 * C0);
     }
 }
 

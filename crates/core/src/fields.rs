@@ -37,6 +37,8 @@ pub struct Fields<const D: usize> {
     pub dv: Vec<Vector<D>>,
     /// The step size of the stage being evaluated (known before the fluxes, SCHEME §11.15).
     pub dt: f64,
+    /// The velocity scale U of the γ flux's residual dissipation at this stage.
+    pub velocity_scale: f64,
 }
 
 impl<const D: usize> Fields<D> {

@@ -18,6 +18,7 @@ pub mod fields;
 pub mod flux;
 pub mod integrate;
 pub mod kernel;
+pub mod mirror;
 pub mod monitor;
 pub mod neighbors;
 #[cfg(feature = "hdf5")]

@@ -46,6 +46,10 @@ pub struct Workspace<const D: usize> {
     exchange: Vec<(PairFlux<D>, f64)>,
     /// The same for the upper member, only for non-antisymmetric pair gradients.
     exchange_upper: Vec<(PairFlux<D>, f64)>,
+    /// With mirror walls: this stage's walls (dummies and ghosts) and the state with the
+    /// ghosts appended (crate::mirror).
+    walls: Walls<D>,
+    extended: State<D>,
 }
 
 /// Physics a case switches on beyond the inviscid fluid; each is applied once per particle or
@@ -114,14 +118,38 @@ where
         rates: &mut Rates<D>,
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64) {
+        if self.walls.mirrors.is_empty() {
+            return self.evaluate_with(state, &self.walls, domain, transport, ws, rates, dt_rule);
+        }
+        // The ghosts are wall particles of this stage only: appended, evaluated, dropped.
+        let mut walls = std::mem::take(&mut ws.walls);
+        let mut extended = std::mem::take(&mut ws.extended);
+        walls.with_ghosts(&self.walls, state, self.kernel.support(), &mut extended);
+        let out = self.evaluate_with(&extended, &walls, domain, transport, ws, rates, dt_rule);
+        rates.resize(state.len());
+        (ws.walls, ws.extended) = (walls, extended);
+        out
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate_with(
+        &self,
+        state: &State<D>,
+        walls: &Walls<D>,
+        domain: &Domain<D>,
+        transport: &dyn TransportVelocity<D>,
+        ws: &mut Workspace<D>,
+        rates: &mut Rates<D>,
+        dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
+    ) -> (StageInfo, f64) {
         let n = state.len();
-        let fluid = self.walls.fluid(n);
+        let fluid = walls.fluid(n);
         ws.neighbours
             .build(&state.x, domain, self.kernel.support(), fluid);
         self.kernel_values(ws);
         ws.fields.resize(n, F::NEEDS_GRADIENTS);
         self.equation_of_state(state, &mut ws.fields);
-        self.walls.extrapolate(
+        walls.extrapolate(
             &self.eos,
             &ws.neighbours,
             &ws.kernel,
@@ -165,7 +193,7 @@ where
         ws.fields.dt = dt;
         self.flux
             .prepare(&self.eos, &mut ws.fields, &state.x, self.body.gravity);
-        self.pair_fluxes(state, ws);
+        self.pair_fluxes(state, walls, ws);
         info.dt_rho = self.gather(state, ws, rates, fluid);
         if let Some(viscosity) = &self.body.viscosity {
             viscosity.add(
@@ -303,6 +331,7 @@ where
     fn wall_exchange(
         &self,
         state: &State<D>,
+        walls: &Walls<D>,
         f: &Fields<D>,
         i: usize,
         w: usize,
@@ -310,8 +339,8 @@ where
     ) -> (PairFlux<D>, f64) {
         let a = wall_gradient(&f.b[i], grad);
         let ww = state.omega[i] * state.omega[w];
-        let ale = (f.v0[i] - f.v[i] + self.walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
-        let p = self.walls.pressure(f, i, w);
+        let ale = (f.v0[i] - f.v[i] + walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
+        let p = walls.pressure(f, i, w);
         (
             PairFlux {
                 mass: 0.0,
@@ -321,7 +350,7 @@ where
         )
     }
 
-    fn pair_fluxes(&self, state: &State<D>, ws: &mut Workspace<D>) {
+    fn pair_fluxes(&self, state: &State<D>, walls: &Walls<D>, ws: &mut Workspace<D>) {
         let (pairs, grad, f) = (&ws.neighbours.pairs, &ws.kernel.grad, &ws.fields);
         let split = ws.neighbours.wall_start();
         let (fluid_pairs, wall_pairs) = pairs.split_at(split);
@@ -337,7 +366,7 @@ where
             wall_pairs
                 .par_iter()
                 .zip(wall_grad.par_iter())
-                .map(|(p, g)| self.wall_exchange(state, f, p.i as usize, p.j as usize, g)),
+                .map(|(p, g)| self.wall_exchange(state, walls, f, p.i as usize, p.j as usize, g)),
         );
         ws.exchange_upper.clear();
         // A fluid particle is the upper member of fluid–fluid pairs only.

@@ -326,7 +326,8 @@ impl<const D: usize> Simulation<D> {
         if self.step.is_multiple_of(REORDER_INTERVAL) && self.step > 0 {
             let order = self.engine.workspace().neighbours.cell_order();
             let n = self.particles.len();
-            if order.len() == n {
+            // The cell order also lists this stage's ghosts (indices ≥ n), if any.
+            if order.len() >= n {
                 // Fluid particles by cell; the walls keep their place at the end.
                 let fluid = self.particles.fluid_count();
                 let mut order: Vec<u32> = order
@@ -411,9 +412,11 @@ impl<const D: usize> Simulation<D> {
         // extrapolated onto them (crate::walls), so output and probes see the wall pressure.
         let fluid = p.fluid_count();
         let f = &self.engine.workspace().fields;
-        if fluid < p.len() && f.rho.len() == p.len() {
-            p.rho[fluid..].copy_from_slice(&f.rho[fluid..]);
-            p.v[fluid..].copy_from_slice(&f.v[fluid..]);
+        // (Mirror-wall ghosts come after the particles and are not kept.)
+        let n = p.len();
+        if fluid < n && f.rho.len() >= n {
+            p.rho[fluid..].copy_from_slice(&f.rho[fluid..n]);
+            p.v[fluid..].copy_from_slice(&f.v[fluid..n]);
         }
     }
 
@@ -516,7 +519,9 @@ impl<const D: usize> Simulation<D> {
     /// Number of neighbours of each particle at the last evaluation.
     pub fn neighbour_counts(&self) -> Vec<usize> {
         let nl = &self.engine.workspace().neighbours;
-        (0..nl.len()).map(|i| nl.count(i)).collect()
+        (0..nl.len().min(self.particles.len()))
+            .map(|i| nl.count(i))
+            .collect()
     }
 
     /// Conserved totals, extremes and shape measures of the fluid at the current time

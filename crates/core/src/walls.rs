@@ -29,9 +29,15 @@
 //! held by a suction of order ρ c |v_n| — the "sticky wall" of many SPH codes. In a closed,
 //! pressurised tank the pressure near the lid is legitimately below p(ρ0); a floor at p(ρ0)
 //! clipped it there, and the tank at rest started to circulate from its top corners.
+//!
+//! Mirror walls (crate::mirror) use the same exchange with ghost particles in place of the
+//! dummy ones: the ghosts follow the dummy particles in the index order, are made at every
+//! stage, and take their source's mirrored state instead of a Shepard average.
 
 use crate::eos::EquationOfState;
 use crate::fields::{Fields, PairKernel};
+use crate::integrate::State;
+use crate::mirror::{Ghost, MirrorPlane, ghosts};
 use crate::neighbors::NeighbourList;
 use crate::{Matrix, Vector};
 use rayon::prelude::*;
@@ -45,17 +51,28 @@ pub enum Slip {
     NoSlip,
 }
 
-/// The wall particles of a run: those from index `first` on.
+/// The wall particles of a run: those from index `first` on — the dummy particles, then (in
+/// a stage's copy, see [`Walls::with_ghosts`]) the ghosts of the mirror planes.
 #[derive(Clone, Debug)]
 pub struct Walls<const D: usize> {
     /// Index of the first wall particle; every fluid particle comes before.
     pub first: usize,
     /// Unit normal pointing into the fluid, per wall particle (from the wall's geometry).
     pub normal: Vec<Vector<D>>,
-    /// Slip condition, per wall particle.
+    /// Slip condition, per dummy particle.
     pub slip: Vec<Slip>,
     /// The least pressure a wall exerts: min(p(ρ0), 0) (see the module notes).
     pub p_floor: f64,
+    /// Mirror planes (crate::mirror); none for dummy-particle walls only.
+    pub mirrors: Vec<MirrorPlane<D>>,
+    /// The ghosts of this stage (empty in the scene's own copy).
+    ghosts: Vec<Ghost<D>>,
+}
+
+impl<const D: usize> Default for Walls<D> {
+    fn default() -> Self {
+        Self::none()
+    }
 }
 
 impl<const D: usize> Walls<D> {
@@ -66,12 +83,56 @@ impl<const D: usize> Walls<D> {
             normal: Vec::new(),
             slip: Vec::new(),
             p_floor: 0.0,
+            mirrors: Vec::new(),
+            ghosts: Vec::new(),
+        }
+    }
+
+    /// Dummy-particle walls starting at index `first`, and mirror planes.
+    pub fn new(
+        first: usize,
+        normal: Vec<Vector<D>>,
+        slip: Vec<Slip>,
+        p_floor: f64,
+        mirrors: Vec<MirrorPlane<D>>,
+    ) -> Self {
+        Self {
+            first,
+            normal,
+            slip,
+            p_floor,
+            mirrors,
+            ghosts: Vec::new(),
         }
     }
 
     /// Number of fluid particles in a set of `n`.
     pub fn fluid(&self, n: usize) -> usize {
         self.first.min(n)
+    }
+
+    /// Makes `self` this stage's walls: a copy of `scene`'s with the ghosts of the fluid of
+    /// `state` (within `reach`, the kernel support) appended to it and to `extended`, a copy of
+    /// `state`. A ghost has its source's ω and mass (its ρ is set by `extrapolate`).
+    pub fn with_ghosts(
+        &mut self,
+        scene: &Walls<D>,
+        state: &State<D>,
+        reach: f64,
+        extended: &mut State<D>,
+    ) {
+        self.clone_from(scene);
+        let fluid = scene.fluid(state.len());
+        ghosts(&scene.mirrors, &state.x[..fluid], reach, &mut self.ghosts);
+        extended.clone_from(state);
+        for g in &self.ghosts {
+            let k = g.source as usize;
+            extended.x.push(g.x);
+            extended.omega.push(state.omega[k]);
+            extended.mass.push(state.mass[k]);
+            extended.momentum.push(g.velocity * state.momentum[k]);
+            self.normal.push(g.normal);
+        }
     }
 
     /// Sets ρ, p, c and the mirrored velocity of every wall particle from its fluid neighbours
@@ -92,7 +153,8 @@ impl<const D: usize> Walls<D> {
         }
         let g = gravity.unwrap_or_else(Vector::<D>::zeros);
         let rho0 = eos.reference_density();
-        let state: Vec<(f64, Vector<D>)> = (first..n)
+        let dummies = first + self.slip.len();
+        let state: Vec<(f64, Vector<D>)> = (first..dummies)
             .into_par_iter()
             .map(|w| {
                 let (mut sw, mut sp, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
@@ -117,7 +179,18 @@ impl<const D: usize> Walls<D> {
                 (rho, v)
             })
             .collect();
-        for (k, (rho, v)) in state.into_iter().enumerate() {
+        // A ghost continues its source's pressure hydrostatically to where it stands.
+        let mirrored: Vec<(f64, Vector<D>)> = self
+            .ghosts
+            .par_iter()
+            .map(|ghost| {
+                let s = ghost.source as usize;
+                let p = f.p[s] + f.rho[s] * g.dot(&ghost.offset);
+                let rho = eos.density(p.max(self.p_floor)).unwrap_or(rho0);
+                (rho, ghost.velocity * f.v[s])
+            })
+            .collect();
+        for (k, (rho, v)) in state.into_iter().chain(mirrored).enumerate() {
             let w = first + k;
             f.rho[w] = rho;
             (f.p[w], f.c[w]) = eos.pressure_and_sound_speed(rho);

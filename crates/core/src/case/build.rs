@@ -6,7 +6,7 @@ use super::spec::{
     EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
     ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind,
 };
-use super::wall_lattice::wall_particles;
+use super::wall_lattice::{mirror_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
 use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
 use crate::flux::{
@@ -181,18 +181,21 @@ fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
             TransportedKind::Centred => Transported::Centred,
         };
         let (gamma, alpha, lambda) = (sc.gamma, sc.alpha, sc.surface_lambda);
+        let floor = gravity_wave_speed(case);
         return match sc.limiter {
             LimiterKind::Minmod => with_flux::<D, K, E, _>(
                 case,
                 eos,
                 walls,
-                GammaFlux::<Minmod>::new(gamma, alpha, variant, transported, lambda),
+                GammaFlux::<Minmod>::new(gamma, alpha, variant, transported, lambda)
+                    .with_residual_dissipation(sc.beta, floor),
             ),
             LimiterKind::VanLeer => with_flux::<D, K, E, _>(
                 case,
                 eos,
                 walls,
-                GammaFlux::<VanLeer>::new(gamma, alpha, variant, transported, lambda),
+                GammaFlux::<VanLeer>::new(gamma, alpha, variant, transported, lambda)
+                    .with_residual_dissipation(sc.beta, floor),
             ),
         };
     }
@@ -244,6 +247,36 @@ struct Seed<const D: usize> {
     density: Option<f64>,
     pressure: Option<f64>,
     velocity: Vector<D>,
+}
+
+/// √(|g| H), H the height of the `[[fluid]]` blocks along g (0 without gravity): the speed of
+/// the flows gravity drives, the velocity scale of the γ flux's residual dissipation when the
+/// fluid is still at rest.
+fn gravity_wave_speed(case: &Case) -> f64 {
+    let s = &case.spec;
+    let Some(g) = s.gravity.as_ref().map(|g| &g.g) else {
+        return 0.0;
+    };
+    let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm == 0.0 {
+        return 0.0;
+    }
+    let d = s.dimension;
+    let heights = s.fluid.iter().flat_map(|f| {
+        (0..1usize << d).map(move |corner| {
+            (0..d)
+                .map(|a| if corner >> a & 1 == 1 { f.max[a] } else { f.min[a] } * g[a] / norm)
+                .sum::<f64>()
+        })
+    });
+    let (lo, hi) = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
+        (lo.min(h), hi.max(h))
+    });
+    if hi > lo {
+        (norm * (hi - lo)).sqrt()
+    } else {
+        0.0
+    }
 }
 
 /// Fills every `[[fluid]]` block on its lattice (cell-centred, spacing as close to Δx as the
@@ -315,12 +348,16 @@ fn fill<const D: usize, E: EquationOfState>(
     // Deep enough that a fluid particle on the wall has a full kernel support behind it.
     let reach = 2.0 * s.resolution.h_over_dx;
     let layers = (reach - 1e-9).ceil() as usize;
-    let mut walls = Walls {
-        first: particles.len(),
-        normal: Vec::new(),
-        slip: Vec::new(),
-        p_floor: eos.pressure(eos.reference_density()).min(0.0),
-    };
+    let fluid = particles.len();
+    let centroid = particles.x.iter().sum::<Vector<D>>() / fluid as f64;
+    let support = reach * s.resolution.dx;
+    let mirrors = s
+        .wall
+        .iter()
+        .flat_map(|wall| mirror_planes::<D>(wall, support, &centroid))
+        .collect();
+    let p_floor = eos.pressure(eos.reference_density()).min(0.0);
+    let mut walls = Walls::new(fluid, Vec::new(), Vec::new(), p_floor, mirrors);
     let periodic = std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a]));
     for wall in &s.wall {
         for w in wall_particles::<D>(wall, s.resolution.dx, layers, periodic) {

@@ -197,6 +197,8 @@ pub struct SchemeSpec {
     pub gamma: f64,
     /// α of γ-SPH-ALE (talk range 0.5–1.16).
     pub alpha: f64,
+    /// β of γ-SPH-ALE's velocity-residual dissipation (0: off; crate::flux::gamma).
+    pub beta: f64,
     /// Where the γ term lives.
     pub gamma_variant: GammaVariantKind,
     /// How γ-SPH-ALE transports ρ and ρv across the pair interface.
@@ -225,6 +227,7 @@ impl Default for SchemeSpec {
             xsph_epsilon: 0.5,
             gamma: 0.8,
             alpha: 0.8,
+            beta: 0.0,
             gamma_variant: GammaVariantKind::Pair,
             transported: TransportedKind::Upwind,
             shift_r: 0.2,
@@ -421,6 +424,18 @@ pub enum WallSpec {
         /// Slip condition (default free slip).
         #[serde(default)]
         slip: SlipKind,
+        /// Dummy particles (default) or mirror images of the fluid.
+        #[serde(default)]
+        model: WallModel,
+    },
+    /// An unbounded planar mirror wall through `through` (2 points in 2D, 3 in 3D); the fluid
+    /// is on one side of it, and its normal points there.
+    Plane {
+        /// Points of the plane.
+        through: Vec<Vec<f64>>,
+        /// Slip condition (default free slip).
+        #[serde(default)]
+        slip: SlipKind,
     },
     /// A solid rectangular block [min, max] (an obstacle).
     Block {
@@ -464,6 +479,17 @@ impl Side {
             Side::ZMax => (2, true),
         }
     }
+}
+
+/// How a tank's walls are made.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallModel {
+    /// Fixed dummy particles with the extrapolated pressure (crate::walls).
+    #[default]
+    Particles,
+    /// Mirror images of the fluid, made at every stage (crate::mirror).
+    Mirror,
 }
 
 /// Wall slip conditions.

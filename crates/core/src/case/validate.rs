@@ -1,6 +1,7 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
-use super::spec::{EosSpec, FluidSpec, ProfileSpec, WallSpec};
+use super::spec::{EosSpec, FluidSpec, FluxKind, ProfileSpec, WallModel, WallSpec};
+use super::wall_lattice;
 use super::{Case, CaseError, locate};
 use crate::neighbors::MIN_PERIODIC_CELLS;
 
@@ -203,6 +204,13 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         ));
     }
     c.within("scheme.alpha", sc.alpha, 0.0, 100.0, "α")?;
+    c.within("scheme.beta", sc.beta, 0.0, 100.0, "β")?;
+    if sc.beta > 0.0 && sc.flux != FluxKind::Gamma {
+        return Err(c.fail(
+            "scheme.beta",
+            "is a term of the γ flux; remove it or set scheme.flux = \"gamma\"".to_string(),
+        ));
+    }
     if let Some(m) = &s.monitor {
         c.positive("monitor.every", m.every, "the monitor interval")?;
         for (k, point) in m.pressure.iter().enumerate() {
@@ -248,18 +256,21 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     for (w, wall) in s.wall.iter().enumerate() {
         check_wall(&c, w, wall)?;
     }
+    check_mirror_angles(&c)?;
     if total > MAX_PARTICLES {
         return Err(c.fail("resolution.dx", format!("the case would create {total} particles, more than {MAX_PARTICLES}; coarsen resolution.dx")));
     }
     Ok(())
 }
 
-/// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension.
+/// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension; or a plane
+/// with the fluid on one side.
 fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseError> {
     let s = &c.case.spec;
     let key = |k: &str| format!("wall.{w}.{k}");
     let (min, max) = match wall {
         WallSpec::Tank { min, max, .. } | WallSpec::Block { min, max, .. } => (min, max),
+        WallSpec::Plane { through, .. } => return check_plane(c, w, through),
     };
     c.vector(&key("min"), min)?;
     c.vector(&key("max"), max)?;
@@ -301,6 +312,107 @@ fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseErro
                 s.dimension
             ),
         ));
+    }
+    Ok(())
+}
+
+/// A plane wall: D points of D coordinates that span a plane, not across a periodic axis, with
+/// every fluid block on one side of it.
+fn check_plane(c: &Checker<'_>, w: usize, through: &[Vec<f64>]) -> Result<(), CaseError> {
+    let s = &c.case.spec;
+    let d = s.dimension;
+    let key = format!("wall.{w}.through");
+    if through.len() != d {
+        return Err(c.fail(
+            &key,
+            format!(
+                "has {} points; a plane in {d} dimensions is given by {d} points",
+                through.len()
+            ),
+        ));
+    }
+    for (k, point) in through.iter().enumerate() {
+        c.vector(&format!("{key}.{k}"), point)?;
+    }
+    let normal: Option<Vec<f64>> = match d {
+        2 => wall_lattice::plane_normal::<2>(through).map(|n| n.as_slice().to_vec()),
+        _ => wall_lattice::plane_normal::<3>(through).map(|n| n.as_slice().to_vec()),
+    };
+    let Some(normal) = normal else {
+        return Err(c.fail(
+            &key,
+            "the points do not span a plane (they coincide or lie on one line); move them apart"
+                .to_string(),
+        ));
+    };
+    if let Some(a) =
+        (0..d).find(|&a| s.domain.periodic.as_ref().is_some_and(|p| p[a]) && normal[a].abs() > 1e-9)
+    {
+        return Err(c.fail(&key, format!("the plane crosses periodic axis {a}; make it parallel to that axis or drop the axis from domain.periodic")));
+    }
+    let depth = |x: &[f64]| {
+        (0..d)
+            .map(|a| (x[a] - through[0][a]) * normal[a])
+            .sum::<f64>()
+    };
+    let tolerance = 1e-9 * s.resolution.dx;
+    let mut sides = (false, false);
+    for (b, f) in s.fluid.iter().enumerate() {
+        // The corners of the block (its particles lie inside them).
+        for corner in 0..1usize << d {
+            let x: Vec<f64> = (0..d)
+                .map(|a| {
+                    if corner >> a & 1 == 1 {
+                        f.max[a]
+                    } else {
+                        f.min[a]
+                    }
+                })
+                .collect();
+            let depth = depth(&x);
+            sides.0 |= depth > tolerance;
+            sides.1 |= depth < -tolerance;
+            if sides.0 && sides.1 {
+                return Err(c.fail(&key, format!("the fluid lies on both sides of the plane (fluid.{b} reaches across it); a plane wall needs all the fluid on one side")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Mirror planes meet at right angles or not at all (parallel): only then do the mirror images
+/// of a corner tile it (crate::mirror).
+fn check_mirror_angles(c: &Checker<'_>) -> Result<(), CaseError> {
+    let s = &c.case.spec;
+    let d = s.dimension;
+    let mut normals: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (w, wall) in s.wall.iter().enumerate() {
+        match wall {
+            WallSpec::Plane { through, .. } => {
+                let n = match d {
+                    2 => wall_lattice::plane_normal::<2>(through).map(|n| n.as_slice().to_vec()),
+                    _ => wall_lattice::plane_normal::<3>(through).map(|n| n.as_slice().to_vec()),
+                };
+                normals.extend(n.map(|n| (w, n)));
+            }
+            WallSpec::Tank {
+                model: WallModel::Mirror,
+                ..
+            } => {
+                normals.extend(
+                    (0..d).map(|a| (w, (0..d).map(|b| if a == b { 1.0 } else { 0.0 }).collect())),
+                );
+            }
+            _ => {}
+        }
+    }
+    for (k, (w, n)) in normals.iter().enumerate() {
+        for (v, m) in &normals[..k] {
+            let cos = n.iter().zip(m).map(|(a, b)| a * b).sum::<f64>().abs();
+            if cos > 1e-9 && cos < 1.0 - 1e-9 {
+                return Err(c.fail(&format!("wall.{w}"), format!("mirror walls wall.{v} and wall.{w} meet at {:.1}°, but mirror images tile only right-angled corners; make them perpendicular or parallel, or use a tank of dummy particles (model = \"particles\")", cos.acos().to_degrees())));
+            }
+        }
     }
     Ok(())
 }

@@ -1,8 +1,9 @@
 //! Wall particles of a `[[wall]]` block on the fluid's cell-centred lattice (crate::walls), with
 //! the normal of each taken from the geometry, so that case files never state normals.
 
-use super::spec::{SlipKind, WallSpec};
+use super::spec::{SlipKind, WallModel, WallSpec};
 use crate::Vector;
+use crate::mirror::MirrorPlane;
 use crate::walls::Slip;
 
 /// One wall particle: position, unit normal into the fluid, volume, slip.
@@ -24,6 +25,11 @@ pub(super) fn wall_particles<const D: usize>(
     periodic: [bool; D],
 ) -> Vec<WallParticle<D>> {
     let (min, max, slip) = match wall {
+        WallSpec::Tank {
+            model: WallModel::Mirror,
+            ..
+        }
+        | WallSpec::Plane { .. } => return Vec::new(),
         WallSpec::Tank { min, max, slip, .. } | WallSpec::Block { min, max, slip } => {
             (min, max, slip)
         }
@@ -55,7 +61,7 @@ pub(super) fn wall_particles<const D: usize>(
             }
             (from, to)
         }
-        WallSpec::Block { .. } => ([0; D], counts),
+        WallSpec::Block { .. } | WallSpec::Plane { .. } => ([0; D], counts),
     };
     let mut out = Vec::new();
     let mut k = from;
@@ -108,6 +114,88 @@ pub(super) fn wall_particles<const D: usize>(
     }
 }
 
+/// The mirror planes of `wall` (none for dummy-particle walls): a mirror tank's closed faces,
+/// each mirroring the particles within `reach` of its extent, or one unbounded plane. Normals
+/// point into the fluid: into the tank, or towards `fluid_side` (a point of the fluid) for a
+/// plane.
+pub(super) fn mirror_planes<const D: usize>(
+    wall: &WallSpec,
+    reach: f64,
+    fluid_side: &Vector<D>,
+) -> Vec<MirrorPlane<D>> {
+    let unbounded = Vector::<D>::repeat(f64::INFINITY);
+    match wall {
+        WallSpec::Tank {
+            min,
+            max,
+            open,
+            slip,
+            model: WallModel::Mirror,
+        } => {
+            let lo = Vector::<D>::from_column_slice(&min[..D]);
+            let hi = Vector::<D>::from_column_slice(&max[..D]);
+            let mut planes = Vec::new();
+            for a in 0..D {
+                for (upper, point, sign) in [(false, lo, 1.0), (true, hi, -1.0)] {
+                    if open.iter().any(|side| side.axis() == (a, upper)) {
+                        continue;
+                    }
+                    let mut normal = Vector::<D>::zeros();
+                    normal[a] = sign;
+                    let (mut from, mut to) = (lo.add_scalar(-reach), hi.add_scalar(reach));
+                    (from[a], to[a]) = (-f64::INFINITY, f64::INFINITY);
+                    planes.push(MirrorPlane::new(
+                        point,
+                        normal,
+                        *slip == SlipKind::NoSlip,
+                        from,
+                        to,
+                    ));
+                }
+            }
+            planes
+        }
+        WallSpec::Plane { through, slip } => {
+            let normal = plane_normal::<D>(through).expect("validated: the points span a plane");
+            let point = Vector::<D>::from_column_slice(&through[0][..D]);
+            let normal = if (fluid_side - point).dot(&normal) < 0.0 {
+                -normal
+            } else {
+                normal
+            };
+            vec![MirrorPlane::new(
+                point,
+                normal,
+                *slip == SlipKind::NoSlip,
+                -unbounded,
+                unbounded,
+            )]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// A unit normal of the plane through `points` (D points of D coordinates), or None where they
+/// do not span one (coincident or collinear points).
+pub(super) fn plane_normal<const D: usize>(points: &[Vec<f64>]) -> Option<Vector<D>> {
+    let at = |k: usize| Vector::<D>::from_column_slice(&points[k][..D]);
+    let normal = match D {
+        2 => {
+            let t = at(1) - at(0);
+            Vector::<D>::from_fn(|a, _| if a == 0 { -t[1] } else { t[0] })
+        }
+        3 => {
+            let (u, v) = (at(1) - at(0), at(2) - at(0));
+            Vector::<D>::from_fn(|a, _| {
+                u[(a + 1) % 3] * v[(a + 2) % 3] - u[(a + 2) % 3] * v[(a + 1) % 3]
+            })
+        }
+        _ => return None,
+    };
+    let scale = (1..D).map(|k| (at(k) - at(0)).norm()).fold(0.0, f64::max);
+    (normal.norm() > 1e-9 * scale.powi(D as i32 - 1)).then(|| normal.normalize())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +207,7 @@ mod tests {
             max: vec![1.0, 0.5],
             open,
             slip: SlipKind::Free,
+            model: WallModel::Particles,
         }
     }
 

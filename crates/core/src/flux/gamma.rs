@@ -3,6 +3,15 @@
 //! that vanish as M → 0 — a transport velocity shifted down the total-potential gradient
 //! (the γ term, in mass and momentum fluxes) and a divergence correction of the pressure
 //! (the α term). No pairwise velocity jump enters the pressure (§11.2).
+//!
+//! Optional (β > 0): a velocity-residual dissipation in the pair pressure,
+//!   −½ β ρ̄_ij U (Δv_ij − ½(∇v_i + ∇v_j)·Δx_ij)·Δx_ij / r_ij,  Δ = (·)_j − (·)_i,
+//! which acts only on the part of the velocity jump that the particles' own gradients do not
+//! explain (zero for linear fields, O(h²) for smooth ones), i.e. on particle-scale modes.
+//! Its speed U = max(max_i |v_i|, √(|g|H)) is a flow speed, not c: a Riemann solver's
+//! ρc|Δv| is the O(1/M) dissipation γ-SPH-ALE avoids, and the same term scaled with c̄ cost
+//! the rotating patch at M = 0.01 five times the kinetic energy it cost at M = 0.1 (README).
+//! Symmetric in i, j, so mass and momentum stay exact.
 
 use super::muscl::{Limiter, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
@@ -48,6 +57,10 @@ pub struct GammaFlux<L: Limiter> {
     pub transported: Transported,
     /// Below this λ_min the reconstruction of transported values falls back to upwind.
     pub surface_lambda: f64,
+    /// β of the velocity-residual dissipation (0: off).
+    pub beta: f64,
+    /// The least U of that dissipation, √(|g|H) (0 without gravity).
+    pub velocity_floor: f64,
     _limiter: std::marker::PhantomData<L>,
 }
 
@@ -66,7 +79,18 @@ impl<L: Limiter> GammaFlux<L> {
             variant,
             transported,
             surface_lambda,
+            beta: 0.0,
+            velocity_floor: 0.0,
             _limiter: std::marker::PhantomData,
+        }
+    }
+
+    /// The same with the velocity-residual dissipation β and its least speed (module notes).
+    pub fn with_residual_dissipation(self, beta: f64, velocity_floor: f64) -> Self {
+        Self {
+            beta,
+            velocity_floor,
+            ..self
         }
     }
 
@@ -124,6 +148,10 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
                 *psi = eos.enthalpy(rho[i]) - g.dot(&x[i]);
                 *pi = p[i] - alpha * dt * rho[i] * c[i] * c[i] * grad_v[i].trace();
             });
+        if self.beta > 0.0 {
+            let v_max = f.v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
+            f.velocity_scale = v_max.max(self.velocity_floor);
+        }
         if particle {
             // D^R Ψ = (c²/ρ) D^R ρ − g, exact for the barotropic enthalpy to first order.
             f.dv.par_iter_mut().enumerate().for_each(|(i, dv)| {
@@ -163,9 +191,19 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
             _ if s >= 0.0 => self.transported_from(f, i, j, &-rij),
             _ => self.transported_from(f, j, i, rij),
         };
+        let mut pressure = 0.5 * (f.pi[i] + f.pi[j]);
+        if self.beta > 0.0 {
+            let r = rij.norm();
+            if r > 0.0 {
+                // Δx = x_j − x_i = −r_ij.
+                let residual = (f.v[j] - f.v[i]) + (f.grad_v[i] + f.grad_v[j]) * (rij * 0.5);
+                let rho_bar = 0.5 * (f.rho[i] + f.rho[j]);
+                pressure += 0.5 * self.beta * rho_bar * f.velocity_scale * residual.dot(rij) / r;
+            }
+        }
         PairFlux {
             mass: rho * s,
-            momentum: momentum * s + a * (0.5 * (f.pi[i] + f.pi[j])),
+            momentum: momentum * s + a * pressure,
         }
     }
 }
