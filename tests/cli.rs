@@ -383,12 +383,11 @@ fn bad_mirror_wall_is_refused() {
         "[[wall]]\ntype = \"tank\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\nmodel = \"ghost\"\n"
     );
     assert_refused("tank-model", &text, &open, &["wall", "ghost"]);
-    // β belongs to the γ flux.
     assert_refused(
-        "beta-hllc",
+        "beta-negative",
         GOOD,
-        &["--set", "scheme.beta=1"],
-        &["scheme.beta", "γ flux"],
+        &["--set", "scheme.beta=-1"],
+        &["scheme.beta", "must lie in"],
     );
 }
 

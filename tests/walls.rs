@@ -374,20 +374,23 @@ end = 1.0
     }
 }
 
-/// CASES §3 with MUSCL-HLLC. It fails today: the bottom pressure is right but the fluid next to
-/// the walls starts a slow circulation (kinetic energy ×40 between t = 1 and 6 s at H/Δx = 40;
-/// max |v| 6e-3 √(gH) at H/Δx = 20, goal 1e-3) — README, "Walls (experimental)". This is the
-/// test that will say when the wall model is mended.
+/// CASES §3 with MUSCL-HLLC on the case file's mirror walls. It fails today: the bottom
+/// pressure is right but the fluid keeps moving at 2–4e-3 √(gH) (goal 1e-3), with a slow
+/// circulation from the contact lines — README, "Walls". This is the test that will say when
+/// that is mended.
 #[test]
-#[ignore = "open: the wall model lets the tank circulate"]
+#[ignore = "open: MUSCL-HLLC's residual speed is above the goal"]
 fn muscl_hllc_holds_the_hydrostatic_tank_at_rest() {
     hydrostatic("hllc");
 }
 
-/// The same with γ-SPH-ALE, which has no Riemann dissipation to slow the circulation: kinetic
-/// energy ×10 in about 0.3 s. Fails today, like the test above.
+/// CASES §3 with γ-SPH-ALE as the case file runs it: mirror walls (ghosts with their source's
+/// mirrored B, so the pair gradient at a ghost is the symmetric one of two fluid particles)
+/// and the velocity-residual dissipation β = 50. Measured at H/Δx = 20: max |v| after
+/// start-up 5.0e-4 √(gH), bottom error 0.50 % (H/Δx = 40: README). Without β the surface mode
+/// grows from t ≈ 1 s; with one-sided ghost gradients the surface layer drifts away from the
+/// walls at ~1.5e-3 √(gH).
 #[test]
-#[ignore = "open: the wall model lets the tank circulate"]
 fn gamma_sph_ale_holds_the_hydrostatic_tank_at_rest() {
     hydrostatic("gamma");
 }

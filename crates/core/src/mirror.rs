@@ -25,6 +25,8 @@ pub struct MirrorPlane<const D: usize> {
     pub point: Vector<D>,
     /// Unit normal into the fluid.
     pub normal: Vector<D>,
+    /// The reflection I − 2nnᵀ.
+    pub reflection: Matrix<D>,
     /// Velocity map of the reflection: I − 2nnᵀ (free slip) or −I (no slip).
     pub velocity: Matrix<D>,
     /// Only particles inside [lo, hi] are mirrored (a tank face's extent; ±∞ for a plane).
@@ -45,6 +47,9 @@ pub struct Ghost<const D: usize> {
     pub source: u32,
     /// v_ghost = velocity · v_source.
     pub velocity: Matrix<D>,
+    /// The linear part of x_source ↦ x_ghost (a reflection, or a product of them at a
+    /// corner): vectors and tensors of the source map with it (B_ghost = R B_source Rᵀ).
+    pub reflection: Matrix<D>,
     /// Unit normal into the fluid.
     pub normal: Vector<D>,
 }
@@ -59,14 +64,16 @@ impl<const D: usize> MirrorPlane<D> {
         lo: Vector<D>,
         hi: Vector<D>,
     ) -> Self {
+        let reflection = Matrix::<D>::identity() - normal * normal.transpose() * 2.0;
         let velocity = if no_slip {
             -Matrix::<D>::identity()
         } else {
-            Matrix::<D>::identity() - normal * normal.transpose() * 2.0
+            reflection
         };
         Self {
             point,
             normal,
+            reflection,
             velocity,
             lo,
             hi,
@@ -107,6 +114,7 @@ pub fn ghosts<const D: usize>(
                     offset: shift,
                     source: k as u32,
                     velocity: plane.velocity,
+                    reflection: plane.reflection,
                     normal: plane.normal,
                 };
                 corner_images(planes, p + 1, ghost, reach, out);
@@ -133,6 +141,7 @@ fn corner_images<const D: usize>(
                 offset: ghost.offset + shift,
                 source: ghost.source,
                 velocity: plane.velocity * ghost.velocity,
+                reflection: plane.reflection * ghost.reflection,
                 normal: (ghost.normal + plane.normal).normalize(),
             };
             corner_images(planes, p + 1, image, reach, out);

@@ -158,6 +158,7 @@ where
         );
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
         let c_geom = self.renormalisation(state, ws);
+        walls.mirror_renormalisation(&mut ws.fields);
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
             &TransportInput {
@@ -321,7 +322,7 @@ where
     }
 
     /// The exchange of fluid particle `i` with wall particle `w` (crate::walls): no mass,
-    /// the wall pressure along B_i∇W_iw, and the volume term of §12 F2 with the wall particle
+    /// the wall pressure along `wall_gradient`, and the volume term of §12 F2 with the wall particle
     /// standing in for i's mirror image (velocity ṽ_w, transport velocity v0_i mirrored), so
     /// that a Lagrangian particle approaching the wall is compressed at the rate its mirror pair
     /// would give. That rate matches the wall pressure work: with the wall's own velocity
@@ -337,7 +338,7 @@ where
         w: usize,
         grad: &Vector<D>,
     ) -> (PairFlux<D>, f64) {
-        let a = wall_gradient(&f.b[i], grad);
+        let a = wall_gradient(walls, &f.b, i, w, grad);
         let ww = state.omega[i] * state.omega[w];
         let ale = (f.v0[i] - f.v[i] + walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
         let p = walls.pressure(f, i, w);

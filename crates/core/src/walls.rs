@@ -111,6 +111,23 @@ impl<const D: usize> Walls<D> {
         self.first.min(n)
     }
 
+    /// Index of the first ghost (after the fluid and the dummy particles).
+    #[inline]
+    pub fn ghost_start(&self) -> usize {
+        self.first + self.slip.len()
+    }
+
+    /// Gives each ghost its source's renormalisation matrix mapped by the reflection,
+    /// B_g = R B_k Rᵀ — what it would compute in the mirrored flow — in place of the one its
+    /// own truncated neighbourhood gave.
+    pub fn mirror_renormalisation(&self, f: &mut Fields<D>) {
+        let start = self.ghost_start();
+        for (k, ghost) in self.ghosts.iter().enumerate() {
+            let r = &ghost.reflection;
+            f.b[start + k] = r * f.b[ghost.source as usize] * r.transpose();
+        }
+    }
+
     /// Makes `self` this stage's walls: a copy of `scene`'s with the ghosts of the fluid of
     /// `state` (within `reach`, the kernel support) appended to it and to `extended`, a copy of
     /// `state`. A ghost has its source's ω and mass (its ρ is set by `extrapolate`).
@@ -225,9 +242,23 @@ impl<const D: usize> Walls<D> {
     }
 }
 
-/// The fluid–wall pair gradient B_i ∇W_iw: one-sided, because the wall absorbs momentum anyway
-/// and a wall particle's own B (from fluid neighbours only) means nothing.
+/// The fluid–wall pair gradient: B_i ∇W_iw for a dummy particle — one-sided, because the wall
+/// absorbs momentum anyway and a dummy particle's own B (from fluid neighbours only) means
+/// nothing — and ½(B_i + B_g)∇W_ig for a ghost, whose B is its source's mirrored, as between
+/// two fluid particles. One-sided at a ghost, a particle in the top rows next to the wall,
+/// where B changes from row to row, felt a net horizontal force at rest (the open
+/// hydrostatic tank's surface layer drifted away from the walls).
 #[inline]
-pub fn wall_gradient<const D: usize>(b_i: &Matrix<D>, grad: &Vector<D>) -> Vector<D> {
-    b_i * grad
+pub fn wall_gradient<const D: usize>(
+    walls: &Walls<D>,
+    b: &[Matrix<D>],
+    i: usize,
+    w: usize,
+    grad: &Vector<D>,
+) -> Vector<D> {
+    if w >= walls.ghost_start() {
+        (b[i] + b[w]) * grad * 0.5
+    } else {
+        b[i] * grad
+    }
 }

@@ -1,6 +1,6 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
-use super::spec::{EosSpec, FluidSpec, FluxKind, ProfileSpec, WallModel, WallSpec};
+use super::spec::{EosSpec, FluidSpec, ProfileSpec, WallModel, WallSpec};
 use super::wall_lattice;
 use super::{Case, CaseError, locate};
 use crate::neighbors::MIN_PERIODIC_CELLS;
@@ -204,13 +204,9 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         ));
     }
     c.within("scheme.alpha", sc.alpha, 0.0, 100.0, "α")?;
-    c.within("scheme.beta", sc.beta, 0.0, 100.0, "β")?;
-    if sc.beta > 0.0 && sc.flux != FluxKind::Gamma {
-        return Err(c.fail(
-            "scheme.beta",
-            "is a term of the γ flux; remove it or set scheme.flux = \"gamma\"".to_string(),
-        ));
-    }
+    // Like γ and α, β belongs to the γ flux; MUSCL-HLLC ignores it, so that one case file
+    // runs with either flux (`--set scheme.flux=hllc`).
+    c.within("scheme.beta", sc.beta, 0.0, 1000.0, "β")?;
     if let Some(m) = &s.monitor {
         c.positive("monitor.every", m.every, "the monitor interval")?;
         for (k, point) in m.pressure.iter().enumerate() {
