@@ -216,6 +216,34 @@ mod tests {
     }
 
     #[test]
+    fn a_particle_in_a_3d_corner_has_seven_images() {
+        let inf = Vector::<3>::repeat(f64::INFINITY);
+        let planes: Vec<MirrorPlane<3>> = (0..3)
+            .map(|a| {
+                let mut n = Vector::<3>::zeros();
+                n[a] = 1.0;
+                MirrorPlane::new(Vector::<3>::zeros(), n, false, -inf, inf)
+            })
+            .collect();
+        let mut out = Vec::new();
+        let x = Vector::<3>::new(0.1, 0.2, 0.3);
+        ghosts(&planes, &[x], 0.5, &mut out);
+        assert_eq!(out.len(), 7);
+        // Every sign pattern but (+, +, +) once, with the matching velocity map.
+        for signs in 1..8usize {
+            let flip = |a: usize| if signs >> a & 1 == 1 { -1.0 } else { 1.0 };
+            let image = Vector::<3>::from_fn(|a, _| flip(a) * x[a]);
+            let g = out.iter().find(|g| (g.x - image).norm() < 1e-15);
+            let g = g.unwrap_or_else(|| panic!("no image at {image:?}"));
+            assert_eq!(
+                g.velocity * Vector::<3>::repeat(1.0),
+                Vector::<3>::from_fn(|a, _| flip(a))
+            );
+            assert!((g.x - x - g.offset).norm() < 1e-15);
+        }
+    }
+
+    #[test]
     fn an_inclined_plane_mirrors_along_its_normal() {
         let n = Vector::<2>::new(-1.0, 1.0).normalize();
         let inf = Vector::<2>::repeat(f64::INFINITY);

@@ -236,6 +236,47 @@ mod tests {
     }
 
     #[test]
+    fn a_mirror_tank_is_its_closed_faces_and_lays_no_particles() {
+        let wall = WallSpec::Tank {
+            min: vec![0.0, 0.0],
+            max: vec![1.0, 0.5],
+            open: vec![Side::YMax],
+            slip: SlipKind::NoSlip,
+            model: WallModel::Mirror,
+        };
+        assert!(wall_particles::<2>(&wall, 0.1, 3, [false; 2]).is_empty());
+        let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(0.5, 0.25));
+        let normals: Vec<[f64; 2]> = planes.iter().map(|p| [p.normal[0], p.normal[1]]).collect();
+        assert_eq!(normals, vec![[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]]);
+        // The floor mirrors particles up to a support beyond the side walls (corner images).
+        assert_eq!((planes[2].lo[0], planes[2].hi[0]), (-0.2, 1.2));
+        assert_eq!(
+            planes[2].velocity * Vector::<2>::new(1.0, 1.0),
+            Vector::<2>::new(-1.0, -1.0)
+        );
+    }
+
+    #[test]
+    fn a_plane_wall_faces_the_fluid() {
+        let wall = WallSpec::Plane {
+            through: vec![vec![0.0, 0.0], vec![1.0, 1.0]],
+            slip: SlipKind::Free,
+        };
+        for (side, expected) in [((0.0, 1.0), -1.0), ((1.0, 0.0), 1.0)] {
+            let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(side.0, side.1));
+            let n = planes[0].normal;
+            assert!((n - Vector::<2>::new(expected, -expected) / 2f64.sqrt()).norm() < 1e-15);
+        }
+        assert!(plane_normal::<2>(&[vec![1.0, 1.0], vec![1.0, 1.0]]).is_none());
+        let n = plane_normal::<3>(&[
+            vec![0.0, 0.0, 0.0],
+            vec![1.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0],
+        ]);
+        assert_eq!(n.unwrap(), Vector::<3>::new(0.0, 0.0, 1.0));
+    }
+
+    #[test]
     fn open_top_has_no_lid() {
         let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, [false; 2]);
         assert_eq!(w.len(), 16 * 8 - 50);

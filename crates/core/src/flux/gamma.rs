@@ -13,7 +13,7 @@
 //! the rotating patch at M = 0.01 five times the kinetic energy it cost at M = 0.1 (README).
 //! Symmetric in i, j, so mass and momentum stay exact.
 
-use super::muscl::{Limiter, reconstruct_towards};
+use super::muscl::{Limiter, at_surface, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
 use crate::eos::EquationOfState;
@@ -105,8 +105,7 @@ impl<L: Limiter> GammaFlux<L> {
     ) -> (f64, Vector<D>) {
         let (rho, v) = (f.rho[k], f.v[k]);
         if self.transported != Transported::UpwindMuscl
-            || f.lambda[k] < self.surface_lambda
-            || f.lambda[other] < self.surface_lambda
+            || at_surface(f, k, other, self.surface_lambda)
         {
             return (rho, v * rho);
         }

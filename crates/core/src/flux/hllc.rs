@@ -2,7 +2,7 @@
 //! with the tangential momentum upwinded by the contact, evaluated on the ray of the moving
 //! ALE interface.
 
-use super::muscl::{Limiter, reconstruct_towards};
+use super::muscl::{Limiter, at_surface, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
 use crate::eos::EquationOfState;
@@ -93,10 +93,7 @@ impl<L: Limiter> HllcFlux<L> {
                 v: f.v[j],
             },
         );
-        if !L::SECOND_ORDER
-            || f.lambda[i] < self.surface_lambda
-            || f.lambda[j] < self.surface_lambda
-        {
+        if !L::SECOND_ORDER || at_surface(f, i, j, self.surface_lambda) {
             return first;
         }
         match (

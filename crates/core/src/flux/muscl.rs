@@ -70,6 +70,13 @@ pub fn limited_slope<L: Limiter>(projected: f64, delta: f64) -> f64 {
     0.5 * L::limit(2.0 * projected - delta, delta)
 }
 
+/// Whether the pair (i, j) touches a free surface, where MUSCL falls back to first order
+/// (λ_min of either particle below `surface_lambda`, SCHEME §11.11).
+#[inline]
+pub fn at_surface<const D: usize>(f: &Fields<D>, i: usize, j: usize, surface_lambda: f64) -> bool {
+    f.lambda[i] < surface_lambda || f.lambda[j] < surface_lambda
+}
+
 /// (ρ, v) of particle `k` reconstructed towards the midpoint of its pair with `other`, where
 /// `towards` = x_other − x_k; `None` where the reconstructed density is not positive (the
 /// caller then falls back to first order). Shared by the Riemann states of MUSCL-HLLC and the
