@@ -322,8 +322,8 @@ where
     }
 
     /// The exchange of fluid particle `i` with wall particle `w` (crate::walls): no mass,
-    /// the wall pressure along `wall_gradient`, and the volume term of §12 F2 with the wall particle
-    /// standing in for i's mirror image (velocity ṽ_w, transport velocity v0_i mirrored), so
+    /// the wall pressure along `wall_gradient`, and the volume term of §12 F2 with the wall
+    /// particle standing in for i's mirror image (velocity ṽ_w, transport velocity v0_i mirrored), so
     /// that a Lagrangian particle approaching the wall is compressed at the rate its mirror pair
     /// would give. That rate matches the wall pressure work: with the wall's own velocity
     /// (v_wall) instead, half the compression is missing and the pairs inject energy ∝ p_w v·A
