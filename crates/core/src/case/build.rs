@@ -263,11 +263,8 @@ fn gravity_wave_speed(case: &Case) -> f64 {
     }
     let d = s.dimension;
     let heights = s.fluid.iter().flat_map(|f| {
-        (0..1usize << d).map(move |corner| {
-            (0..d)
-                .map(|a| if corner >> a & 1 == 1 { f.max[a] } else { f.min[a] } * g[a] / norm)
-                .sum::<f64>()
-        })
+        f.corners(d)
+            .map(|x| (0..d).map(|a| x[a] * g[a] / norm).sum::<f64>())
     });
     let (lo, hi) = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
         (lo.min(h), hi.max(h))

@@ -467,6 +467,23 @@ pub enum Side {
     ZMax,
 }
 
+impl FluidSpec {
+    /// The 2^d corners of the block in `d` dimensions (its particles lie inside them).
+    pub fn corners(&self, d: usize) -> impl Iterator<Item = Vec<f64>> + '_ {
+        (0..1usize << d).map(move |corner| {
+            (0..d)
+                .map(|a| {
+                    if corner >> a & 1 == 1 {
+                        self.max[a]
+                    } else {
+                        self.min[a]
+                    }
+                })
+                .collect()
+        })
+    }
+}
+
 impl Side {
     /// (axis, whether it is the upper side).
     pub fn axis(self) -> (usize, bool) {

@@ -330,11 +330,7 @@ fn check_plane(c: &Checker<'_>, w: usize, through: &[Vec<f64>]) -> Result<(), Ca
     for (k, point) in through.iter().enumerate() {
         c.vector(&format!("{key}.{k}"), point)?;
     }
-    let normal: Option<Vec<f64>> = match d {
-        2 => wall_lattice::plane_normal::<2>(through).map(|n| n.as_slice().to_vec()),
-        _ => wall_lattice::plane_normal::<3>(through).map(|n| n.as_slice().to_vec()),
-    };
-    let Some(normal) = normal else {
+    let Some(normal) = plane_normal(d, through) else {
         return Err(c.fail(
             &key,
             "the points do not span a plane (they coincide or lie on one line); move them apart"
@@ -354,17 +350,7 @@ fn check_plane(c: &Checker<'_>, w: usize, through: &[Vec<f64>]) -> Result<(), Ca
     let tolerance = 1e-9 * s.resolution.dx;
     let mut sides = (false, false);
     for (b, f) in s.fluid.iter().enumerate() {
-        // The corners of the block (its particles lie inside them).
-        for corner in 0..1usize << d {
-            let x: Vec<f64> = (0..d)
-                .map(|a| {
-                    if corner >> a & 1 == 1 {
-                        f.max[a]
-                    } else {
-                        f.min[a]
-                    }
-                })
-                .collect();
+        for x in f.corners(d) {
             let depth = depth(&x);
             sides.0 |= depth > tolerance;
             sides.1 |= depth < -tolerance;
@@ -376,6 +362,14 @@ fn check_plane(c: &Checker<'_>, w: usize, through: &[Vec<f64>]) -> Result<(), Ca
     Ok(())
 }
 
+/// The unit normal of a plane wall's points in `d` dimensions (crate::case::wall_lattice).
+fn plane_normal(d: usize, through: &[Vec<f64>]) -> Option<Vec<f64>> {
+    match d {
+        2 => wall_lattice::plane_normal::<2>(through).map(|n| n.as_slice().to_vec()),
+        _ => wall_lattice::plane_normal::<3>(through).map(|n| n.as_slice().to_vec()),
+    }
+}
+
 /// Mirror planes meet at right angles or not at all (parallel): only then do the mirror images
 /// of a corner tile it (crate::mirror).
 fn check_mirror_angles(c: &Checker<'_>) -> Result<(), CaseError> {
@@ -385,10 +379,7 @@ fn check_mirror_angles(c: &Checker<'_>) -> Result<(), CaseError> {
     for (w, wall) in s.wall.iter().enumerate() {
         match wall {
             WallSpec::Plane { through, .. } => {
-                let n = match d {
-                    2 => wall_lattice::plane_normal::<2>(through).map(|n| n.as_slice().to_vec()),
-                    _ => wall_lattice::plane_normal::<3>(through).map(|n| n.as_slice().to_vec()),
-                };
+                let n = plane_normal(d, through);
                 normals.extend(n.map(|n| (w, n)));
             }
             WallSpec::Tank {
