@@ -6,11 +6,12 @@ and writes, for every flux found:
   hydrostatic_tank.png   pressure against ρ0 g (H − y) at the end, and max |v| / √(gH) over time
   dam_break_column.png   surge front Z = x/a against T = t √(2g/a) with the three experiments
                          and the Ritter bound Z = 1 + 2T
-  dam_break_tank.png     p/(ρ0 g H) at the downstream-wall probes against t √(g/H) with Buchner
-                         (0.2 H) and Lobovsky (z = 3, 30, 80 mm) — the raw probe signal, no
+  dam_break_tank.png     p/(ρ0 g H) at the downstream-wall sensors against t √(g/H) with Buchner
+                         (0.2 H) and Lobovsky (z = 3, 30, 80 mm) — the raw sensor signal, no
                          smoothing — and the front before impact
   dam_break_tank_snapshots_<flux>.png   particles coloured by pressure at t √(g/H) = 2, 4, 6, 8
-and prints the goals table (front times, impact onset, mean pressure 3.3–5, second peak).
+and prints the goals table (front times, impact onset, mean pressure 3.3–5, second peak,
+noise of the raw signal).
 
   python3 scripts/plot_dam_break.py [runs/walls] --out plots/
 """
@@ -66,6 +67,19 @@ def save(fig, path):
 def first_time(t, y, level):
     hit = np.nonzero(y >= level)[0]
     return t[hit[0]] if len(hit) else math.nan
+
+
+def impact_measures(t, p):
+    """CASES §4b's measures of a raw probe signal p(t) (both dimensionless): impact onset
+    (first p > 0.25), mean over 3.3 < t < 5, time of the largest value in 5.3 < t < 7 (the
+    second peak), and the noise: rms of p about its running mean over 0.2 in 3.3 < t < 5."""
+    late = (t > 5.3) & (t < 7)
+    second = t[late][np.argmax(p[late])] if late.any() else math.nan
+    window = (t > 3.3) & (t < 5.0)
+    mean = p[window].mean() if window.any() else math.nan
+    running = np.array([p[np.abs(t - s) < 0.1].mean() for s in t[window]])
+    noise = np.sqrt(np.mean((p[window] - running) ** 2)) if window.any() else math.nan
+    return first_time(t, p, 0.25), mean, second, noise
 
 
 def hydrostatic(root, out):
@@ -142,18 +156,20 @@ def tank(root, out):
         return
     h = 0.6
     scale = math.sqrt(G / h)
-    probes = [("p_0", "0.2 H", "buchner_2002_pressure_pysph.csv", "Buchner 2002"),
-              ("p_1", "z = 3 mm·H/0.3", "lobovsky_2014_sensor1_z3mm_pysph.csv", "Lobovsky 2014 s1"),
-              ("p_2", "z = 30 mm·H/0.3", "lobovsky_2014_sensor3_z30mm_pysph.csv", "Lobovsky 2014 s3"),
-              ("p_3", "z = 80 mm·H/0.3", "lobovsky_2014_sensor4_z80mm_pysph.csv", "Lobovsky 2014 s4")]
+    # Wall sensors (the wall's load per area, crates/core/src/sensors.rs); the case file also
+    # has the fluid's own pressure at 0.2 H (p_0), drawn faintly for comparison.
+    probes = [("wall_p_0", "0.2 H", "buchner_2002_pressure_pysph.csv", "Buchner 2002"),
+              ("wall_p_1", "z = 3 mm·H/0.3", "lobovsky_2014_sensor1_z3mm_pysph.csv", "Lobovsky 2014 s1"),
+              ("wall_p_2", "z = 30 mm·H/0.3", "lobovsky_2014_sensor3_z30mm_pysph.csv", "Lobovsky 2014 s3"),
+              ("wall_p_3", "z = 80 mm·H/0.3", "lobovsky_2014_sensor4_z80mm_pysph.csv", "Lobovsky 2014 s4")]
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
-    print("\ntank impact, probe at 0.2 H on the downstream wall, against t √(g/H)")
-    print("| run | onset (p > 0.25) | mean p, 3.3–5.0 | second peak (5.3–7) |")
-    print("|---|---|---|---|")
-    print("| goal | 2.35 – 2.65 | 0.47 – 0.61 | 5.6 – 6.2 |")
+    print("\ntank impact, wall sensor at 0.2 H on the downstream wall, against t √(g/H)")
+    print("| run | onset (p > 0.25) | mean p, 3.3–5.0 | second peak (5.3–7) | noise rms, 3.3–5.0 |")
+    print("|---|---|---|---|---|")
+    print("| goal | 2.35 – 2.65 | 0.47 – 0.61 | 5.6 – 6.2 | — |")
     tb, pb = reference("buchner_2002_pressure_pysph.csv")
     print(f"| Buchner 2002 | {first_time(tb, pb, 0.25):.2f} | {pb[(tb > 3.3) & (tb < 5)].mean():.3f} | "
-          f"{tb[(tb > 5.3) & (tb < 7)][np.argmax(pb[(tb > 5.3) & (tb < 7)])]:.2f} |")
+          f"{tb[(tb > 5.3) & (tb < 7)][np.argmax(pb[(tb > 5.3) & (tb < 7)])]:.2f} | — |")
     for ax, (col, where, ref, ref_label) in zip(axes.flat, probes):
         t, p = reference(ref)
         ax.plot(t, p, "ko", ms=3, mfc="none", label=ref_label)
@@ -161,19 +177,18 @@ def tank(root, out):
             label, ls = STYLE[flux]
             m = monitor(d)
             ax.plot(m["time"] * scale, m[col] / (RHO0 * G * h), ls, lw=0.8, label=label)
+            if col == "wall_p_0" and "p_0" in m:
+                ax.plot(m["time"] * scale, m["p_0"] / (RHO0 * G * h), ls, lw=0.5, alpha=0.4,
+                        label=f"{label}, fluid pressure at the wall")
         ax.set(title=f"downstream wall, {where}", ylabel="p / (ρ0 g H)", ylim=(-0.2, 2.0))
         ax.legend(fontsize=8)
     for ax in axes[1]:
         ax.set_xlabel("t √(g/H)")
     for flux, d in found.items():
         m = monitor(d)
-        t, p = m["time"] * scale, m["p_0"] / (RHO0 * G * h)
-        p = np.nan_to_num(p)
-        late = (t > 5.3) & (t < 7)
-        second = t[late][np.argmax(p[late])] if late.any() else math.nan
-        window = (t > 3.3) & (t < 5.0)
-        mean = p[window].mean() if window.any() else math.nan
-        print(f"| {STYLE[flux][0]} | {first_time(t, p, 0.25):.3f} | {mean:.3f} | {second:.3f} |")
+        t, p = m["time"] * scale, np.nan_to_num(m["wall_p_0"] / (RHO0 * G * h))
+        onset, mean, second, noise = impact_measures(t, p)
+        print(f"| {STYLE[flux][0]} | {onset:.3f} | {mean:.3f} | {second:.3f} | {noise:.3f} |")
     save(fig, out / "dam_break_tank.png")
     for flux, d in found.items():
         snapshots(d, flux, scale, out)

@@ -302,6 +302,23 @@ fn bad_monitor_is_refused() {
     );
     let text = format!("{GOOD}[monitor]\nevery = -1.0\n");
     assert_refused("monitor-every", &text, &[], &["monitor.every", "positive"]);
+    // GOOD has no walls: a wall sensor there has nothing to read.
+    let text = format!("{GOOD}[monitor]\nevery = 0.005\nwall_pressure = [[1.0, 0.5]]\n");
+    assert_refused(
+        "monitor-sensor-nowall",
+        &text,
+        &[],
+        &["monitor.wall_pressure", "no walls"],
+    );
+    let text = format!(
+        "{GOOD}[monitor]\nevery = 0.005\nwall_pressure = [[1.5, 0.1]]\nsensor_radius = 0.0\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n"
+    );
+    assert_refused(
+        "monitor-sensor-radius",
+        &text,
+        &["--set", "domain.periodic=[false, false]"],
+        &["monitor.sensor_radius", "positive"],
+    );
 }
 
 #[test]
@@ -391,11 +408,12 @@ fn bad_mirror_wall_is_refused() {
     );
 }
 
-/// The monitor's front and height columns follow the fluid, and walls never count as fluid.
+/// The monitor's front and height columns follow the fluid, walls never count as fluid, and
+/// a sensor on a dry wall reads zero.
 #[test]
 fn monitor_front_and_height() {
     let text = format!(
-        "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n"
+        "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\nwall_pressure = [[1.5, 0.1]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n"
     );
     let (output, _, out) = run_text(
         "monitor-front",
@@ -410,7 +428,7 @@ fn monitor_front_and_height() {
     let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (front, height) = (column("front_x"), column("height_0"));
+    let (front, height, sensor) = (column("front_x"), column("height_0"), column("wall_p_0"));
     let first: Vec<f64> = csv
         .lines()
         .nth(1)
@@ -430,6 +448,11 @@ fn monitor_front_and_height() {
         "height {}",
         first[height]
     );
+    // The wall block stays dry (the fluid ends 0.5 short of it): its sensor reads no load.
+    for line in csv.lines().skip(1) {
+        let value: f64 = line.split(',').nth(sensor).unwrap().parse().unwrap();
+        assert_eq!(value, 0.0, "dry wall sensor: {line}");
+    }
 }
 
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.

@@ -72,16 +72,16 @@ fn at_rest(
     at_rest_with_walls(case, inside, p_top, end, 0.0).0
 }
 
-/// `at_rest`, and the worst pressure error of the wall particles under the fluid (the floor
-/// between the side walls) against the same hydrostatic law, over ρ0gH; for a tank turned by
-/// `angle` (heights and the inside measured in its frame).
+/// `at_rest`, the worst pressure error of the wall particles under the fluid (the floor
+/// between the side walls) against the same hydrostatic law, over ρ0gH, and the simulation at
+/// the end; for a tank turned by `angle` (heights and the inside measured in its frame).
 fn at_rest_with_walls(
     case: &sphale_core::case::Case,
     inside: ([f64; 2], [f64; 2]),
     p_top: f64,
     end: f64,
     angle: f64,
-) -> (Rest, f64) {
+) -> (Rest, f64, Simulation<2>) {
     let mut sim = build_2d(case, 2);
     let m0 = sim.diagnostics().mass;
     let (mut v_late, mut leak) = (0.0f64, 0.0f64);
@@ -114,7 +114,7 @@ fn at_rest_with_walls(
         leak,
         mass: (sim.diagnostics().mass - m0) / m0,
     };
-    (rest, floor)
+    (rest, floor, sim)
 }
 
 impl Rest {
@@ -280,7 +280,7 @@ model = "{model}"
         );
         let case = sphale_core::case::Case::from_text(&text, "<closed tank>", None, &[])
             .unwrap_or_else(|e| panic!("{e}"));
-        let (rest, wall) = at_rest_with_walls(
+        let (rest, wall, sim) = at_rest_with_walls(
             &case,
             ([0.0, 0.0], [1.0, 1.0]),
             9810.0,
@@ -290,6 +290,25 @@ model = "{model}"
         // The floor's dummy particles show the hydrostatic pressure extrapolated onto them
         // (mirror walls have none: their ghosts live for one stage).
         assert!(wall < 0.01, "{flux}: floor pressure error / ρ0gH = {wall}");
+        // Wall sensors read the load the walls carry: the hydrostatic pressure on the floor,
+        // up both side walls and under the lid (each window, radius 2h = 0.2, within its face).
+        let sensors = [[0.5, 0.0], [0.25, 0.0], [1.0, 0.5], [0.0, 0.3], [0.5, 1.0]];
+        let points: Vec<Vector<2>> = sensors
+            .iter()
+            .map(|&[x, y]| Vector::<2>::new(x, y))
+            .collect();
+        let read = sim.wall_pressure(&points, 0.2);
+        for ([x, y], p) in sensors.iter().zip(&read) {
+            let exact = 9810.0 + RHO0 * G * (1.0 - y);
+            let error = (p - exact) / (RHO0 * G);
+            eprintln!(
+                "closed tank, {flux}, {model}: wall sensor at ({x}, {y}) reads {p:.1} Pa, error / ρ0gH = {error:.4}"
+            );
+            assert!(
+                error.abs() < 0.01,
+                "{flux}, {model}: sensor at ({x}, {y}) reads {p} against {exact}"
+            );
+        }
         // SCHEME §10.10's limit, 1e-6 c0.
         rest.check(&format!("closed tank, {flux}, {model} walls"), 1e-6 * C0);
     }
@@ -373,7 +392,7 @@ end = 1.0
                 })
             })
             .unwrap_or_else(|e| panic!("{e}"));
-        let (rest, _) = at_rest_with_walls(
+        let (rest, _, _) = at_rest_with_walls(
             &case,
             ([0.0, 0.0], [1.0, 1.0]),
             background,
@@ -461,6 +480,87 @@ fn column_collapse_front_follows_the_experiments() {
     }
 }
 
+/// CASES §4b's measures of a raw sensor signal (t √(g/H), p/(ρ0gH)): impact onset (first
+/// p > 0.25), mean over 3.3 < T < 5, time of the largest value in 5.3 < T < 7 (the second
+/// peak), and the noise, rms of p about its running mean over 0.2 in 3.3 < T < 5 — the same
+/// as scripts/plot_dam_break.py.
+fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
+    let onset = signal
+        .iter()
+        .find(|s| s.1 > 0.25)
+        .map_or(f64::INFINITY, |s| s.0);
+    let window: Vec<(f64, f64)> = signal
+        .iter()
+        .copied()
+        .filter(|s| s.0 > 3.3 && s.0 < 5.0)
+        .collect();
+    let mean = window.iter().map(|s| s.1).sum::<f64>() / window.len() as f64;
+    let second = signal
+        .iter()
+        .filter(|s| s.0 > 5.3 && s.0 < 7.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(f64::NAN, |s| s.0);
+    let running = |t: f64| {
+        let near: Vec<f64> = signal
+            .iter()
+            .filter(|s| (s.0 - t).abs() < 0.1)
+            .map(|s| s.1)
+            .collect();
+        near.iter().sum::<f64>() / near.len() as f64
+    };
+    let noise = (window
+        .iter()
+        .map(|s| (s.1 - running(s.0)).powi(2))
+        .sum::<f64>()
+        / window.len() as f64)
+        .sqrt();
+    (onset, mean, second, noise)
+}
+
+/// The tank impact as the case file runs it (H/Δx = 40; MUSCL-HLLC at cfl 0.1, at which its
+/// downstream corner holds) against CASES §4b's goals on the wall sensor at 0.2 H, with
+/// "without particle-scale noise" read as an rms about the 0.2-wide running mean below
+/// 0.1 ρ0gH (a fifth of the mean load). Fails today: γ-SPH-ALE's second peak comes at 6.35
+/// and its signal rings (rms 0.13); MUSCL-HLLC's front is late (onset 2.78, second peak 6.79)
+/// — README, "Walls".
+#[test]
+#[ignore = "open validation run (~45 min): second peak, noise, HLLC onset"]
+fn tank_impact_follows_the_experiments() {
+    let h = 0.6;
+    let scale = (G / h).sqrt();
+    for extra in [vec![], vec!["scheme.flux=hllc", "time.cfl=0.1"]] {
+        let case = load("dam_break_tank.toml", &overrides(&extra));
+        let mut sim = build_2d(&case, 2);
+        let sensor = [Vector::<2>::new(5.366 * h, 0.2 * h)];
+        let radius = 2.0 * sim.smoothing_length();
+        let mut signal = Vec::new();
+        let mut next = 0.0;
+        sim.advance_to(8.0 / scale, |s, _| {
+            if s.time >= next {
+                signal.push((
+                    s.time * scale,
+                    s.wall_pressure(&sensor, radius)[0] / (RHO0 * G * h),
+                ));
+                next += 0.0005;
+            }
+            true
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        let (onset, mean, second, noise) = impact_measures(&signal);
+        let what = format!("tank impact {extra:?}");
+        eprintln!(
+            "{what}: onset {onset:.3}, mean {mean:.3}, second peak {second:.3}, noise rms {noise:.3}"
+        );
+        assert!((2.35..=2.65).contains(&onset), "{what}: onset {onset}");
+        assert!((0.47..=0.61).contains(&mean), "{what}: mean {mean}");
+        assert!(
+            (5.6..=6.2).contains(&second),
+            "{what}: second peak {second}"
+        );
+        assert!(noise < 0.1, "{what}: noise rms {noise}");
+    }
+}
+
 /// A closed tank of water at rest with a denser square in it, no gravity: the pulse rings
 /// between the walls and must lose energy, never gain it. γ-SPH-ALE with shifted transport
 /// gained 85 % by t = 4 while shifting could move particles towards or away from the walls
@@ -513,4 +613,73 @@ max = [2.0, 1.0]
     );
     assert!(((end.mass - start.mass) / start.mass).abs() < 1e-12);
     assert_eq!(penetration(&sim, [0.0, 0.0], [2.0, 1.0]), 0.0);
+}
+
+/// A block of fluid thrown at a wall (no gravity, γ-SPH-ALE with its forward Euler): in every
+/// step the wall sensors, integrated along the whole wall face, must read the force that
+/// changed the fluid's momentum — ∫ p_s dy = −ΔP_x/Δt — to the quadrature error of sampling
+/// the integral, for dummy-particle and mirror walls. This is what makes the sensor a load
+/// measurement rather than an interpolation (crates/core/src/sensors.rs).
+#[test]
+fn wall_sensors_integrate_to_the_force_that_stops_the_fluid() {
+    for wall in [
+        "type = \"block\"\nmin = [0.42, -0.4]\nmax = [0.52, 0.8]",
+        "type = \"plane\"\nthrough = [[0.42, 0.0], [0.42, 1.0]]",
+    ] {
+        let text = format!(
+            r#"
+dimension = 2
+[domain]
+min = [-0.2, -0.6]
+max = [0.7, 1.0]
+[resolution]
+dx = 0.02
+h_over_dx = 1.33
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 20.0
+[scheme]
+flux = "gamma"
+transport = "shifting"
+[time]
+end = 0.06
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+velocity = [2.0, 0.0]
+[[wall]]
+{wall}
+"#
+        );
+        let case = sphale_core::case::Case::from_text(&text, "<thrown block>", None, &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut sim = build_2d(&case, 2);
+        let p0 = sim.diagnostics().momentum[0];
+        // The face x = 0.42, sampled finely over more than the fluid can reach.
+        let dy = 0.002;
+        let points: Vec<Vector<2>> = (0..=800)
+            .map(|k| Vector::<2>::new(0.42, -0.3 + k as f64 * dy))
+            .collect();
+        let (mut impulse, mut worst) = (0.0, 0.0f64);
+        while sim.time < 0.06 {
+            let before = sim.diagnostics().momentum[0];
+            let dt = sim.step(0.06).unwrap_or_else(|e| panic!("{e}")).dt;
+            let rate = (sim.diagnostics().momentum[0] - before) / dt;
+            let load: f64 = sim.wall_pressure(&points, 0.04).iter().sum::<f64>() * dy;
+            impulse += load * dt;
+            worst = worst.max((load + rate).abs());
+        }
+        eprintln!(
+            "thrown block, {}: wall impulse {impulse:.3} of the initial momentum {p0:.3}, worst |∫p dy + dP/dt| = {worst:.2e} N/m",
+            wall.lines().next().unwrap()
+        );
+        // The wall must have stopped a good part of the block, or the test proves nothing.
+        assert!(impulse > 0.3 * p0, "{wall}: impulse {impulse} of {p0}");
+        // Sampling ∫ at dy = R/20 leaves a quadrature error of a few 1e-6 of the load.
+        assert!(
+            worst < 2e-5 * impulse / 0.06,
+            "{wall}: sensor mismatch {worst}"
+        );
+    }
 }

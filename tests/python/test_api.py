@@ -222,6 +222,19 @@ def test_probe_interpolates_pressure():
     assert np.isnan(far[0])
 
 
+def test_wall_sensor_reads_the_load_of_a_fluid_at_uniform_pressure():
+    closed = dict(BOX, domain={"min": [-0.5, -0.5], "max": [1.5, 1.5]},
+                  wall=[{"type": "tank", "min": [0.0, 0.0], "max": [1.0, 1.0]}])
+    sim = sphale.Simulation(sphale.Case.from_dict(closed, overrides={"fluid.0.density": 1005.0}))
+    assert sim.wall_pressure([[0.5, 0.0]])[0] == 0.0  # before the first step: no load yet
+    p = sim.pressure[sim.kind == 0][0]
+    sim.step(1)
+    floor, side = sim.wall_pressure([[0.5, 0.0], [1.0, 0.5]])
+    assert floor == pytest.approx(p, rel=1e-2) and side == pytest.approx(p, rel=1e-2)
+    with pytest.raises(ValueError, match="radius"):
+        sim.wall_pressure([[0.5, 0.0]], radius=0.0)
+
+
 def test_instability_raises_and_keeps_the_last_good_state():
     # MUSCL with forward Euler at a Courant number of 1 diverges within a few steps.
     jump = dict(BOX, fluid=[{"min": [0.0, 0.0], "max": [1.0, 1.0], "region": [{"min": [0.0, 0.0], "max": [0.5, 1.0], "density": 1300.0}]}])

@@ -26,6 +26,7 @@ pub mod output;
 pub mod particles;
 pub mod renormalisation;
 pub mod scheme;
+pub mod sensors;
 pub mod simulation;
 pub mod transport;
 pub mod viscosity;

@@ -1,5 +1,5 @@
-//! Time series written while a run goes: the diagnostics and the probe pressures of the
-//! case's `[monitor]` table, one CSV row per sample time.
+//! Time series written while a run goes: the diagnostics, the probe and wall-sensor pressures
+//! of the case's `[monitor]` table, one CSV row per sample time.
 //!
 //! Rows are taken at the end of the first step at or past each sample time rather than by
 //! shortening steps, so switching monitoring on never changes the solution. Each row is
@@ -29,6 +29,8 @@ pub struct Monitor<const D: usize> {
     every: f64,
     next: f64,
     points: Vec<Vector<D>>,
+    sensors: Vec<Vector<D>>,
+    sensor_radius: f64,
     front: Option<usize>,
     heights: Vec<Vec<f64>>,
 }
@@ -55,6 +57,12 @@ impl<const D: usize> Monitor<D> {
                 .iter()
                 .map(|p| Vector::<D>::from_column_slice(p))
                 .collect(),
+            sensors: spec
+                .wall_pressure
+                .iter()
+                .map(|p| Vector::<D>::from_column_slice(p))
+                .collect(),
+            sensor_radius: spec.sensor_radius.unwrap_or(2.0 * sim.smoothing_length()),
             front: spec.front.map(|a| a.index()),
             heights: spec.height.clone(),
         };
@@ -78,6 +86,7 @@ impl<const D: usize> Monitor<D> {
             }
         }
         names.extend((0..self.points.len()).map(|k| format!("p_{k}")));
+        names.extend((0..self.sensors.len()).map(|k| format!("wall_p_{k}")));
         names.extend(self.front.map(|a| format!("front_{}", axes[a])));
         names.extend((0..self.heights.len()).map(|k| format!("height_{k}")));
         writeln!(self.out, "{}", names.join(","))
@@ -107,6 +116,11 @@ impl<const D: usize> Monitor<D> {
         }
         row.extend(
             sim.probe_pressure(&self.points)
+                .iter()
+                .map(|v| format!("{v:e}")),
+        );
+        row.extend(
+            sim.wall_pressure(&self.sensors, self.sensor_radius)
                 .iter()
                 .map(|v| format!("{v:e}")),
         );

@@ -11,6 +11,7 @@ use crate::integrate::{Rates, State};
 use crate::kernel::{Kernel, SmoothingKernel};
 use crate::neighbors::NeighbourList;
 use crate::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
+use crate::sensors::WallLoad;
 use crate::transport::{TransportInput, TransportVelocity};
 use crate::viscosity::Viscosity;
 use crate::walls::{Walls, wall_gradient};
@@ -129,6 +130,36 @@ where
         rates.resize(state.len());
         (ws.walls, ws.extended) = (walls, extended);
         out
+    }
+
+    /// The loads the fluid–wall pairs of the last evaluated stage put on the walls
+    /// (crate::sensors); `x` holds the particle positions (walls do not move). Empty before
+    /// the first evaluation.
+    pub fn wall_loads(&self, x: &[Vector<D>], ws: &Workspace<D>) -> Vec<WallLoad<D>> {
+        // With mirror walls the ghosts exist only in the stage's own copy of the state.
+        let (walls, x) = if self.walls.mirrors.is_empty() {
+            (&self.walls, x)
+        } else {
+            (&ws.walls, &ws.extended.x[..])
+        };
+        let pairs = &ws.neighbours.pairs;
+        if ws.exchange.len() != pairs.len() {
+            return Vec::new();
+        }
+        let split = ws.neighbours.wall_start();
+        pairs[split..]
+            .iter()
+            .zip(&ws.exchange[split..])
+            .map(|(p, (flux, _))| {
+                let w = p.j as usize;
+                WallLoad {
+                    at: x[w] + p.rij * 0.5,
+                    normal: walls.normal[w - walls.first],
+                    // The fluid particle (the lower member) loses this momentum to the wall.
+                    force: flux.momentum,
+                }
+            })
+            .collect()
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -9,6 +9,7 @@ use crate::kernel::Kernel;
 use crate::particles::Particles;
 use crate::renormalisation::PairGradient;
 use crate::scheme::{FluidScheme, StageInfo, Workspace};
+use crate::sensors::{self, WallLoad};
 use crate::transport::TransportVelocity;
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -39,6 +40,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     fn viscous_step_limit(&self) -> Option<f64>;
     /// Kernel value W(r, h).
     fn kernel_value(&self, r: f64) -> f64;
+    /// The loads of the last evaluation's fluid–wall pairs on the walls (crate::sensors).
+    fn wall_loads(&self, x: &[Vector<D>]) -> Vec<WallLoad<D>>;
 }
 
 struct SchemeEngine<K: Kernel, E, F, A, const D: usize> {
@@ -69,6 +72,9 @@ where
             rates,
             dt_rule,
         )
+    }
+    fn wall_loads(&self, x: &[Vector<D>]) -> Vec<WallLoad<D>> {
+        self.scheme.wall_loads(x, &self.workspace)
     }
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
@@ -470,8 +476,9 @@ impl<const D: usize> Simulation<D> {
     /// Pressure at `points` by Shepard interpolation over the fluid particles,
     /// p(x) = Σ_j ω_j p_j W(x − x_j) / Σ_j ω_j W(x − x_j) (exact for constant fields, no
     /// particle-scale smoothing beyond the kernel); NaN where no fluid particle lies within the
-    /// kernel support (e.g. a probe in the air). On a wall sensor only the fluid side counts,
-    /// so the value is the pressure the fluid exerts there, not the walls' extrapolated one.
+    /// kernel support (e.g. a probe in the air). At a point on a wall only the fluid side
+    /// counts: this is the fluid's own pressure there, not the wall's load (that is
+    /// [`Simulation::wall_pressure`], crate::sensors).
     pub fn probe_pressure(&self, points: &[Vector<D>]) -> Vec<f64> {
         let p = &self.particles;
         let fluid = p.fluid_count();
@@ -491,6 +498,17 @@ impl<const D: usize> Simulation<D> {
                 }
                 if den > 0.0 { num / den } else { f64::NAN }
             })
+            .collect()
+    }
+
+    /// Pressure on wall sensors at `points` (on a wall surface): the normal force the walls
+    /// took from the fluid in the last stage, weighted over a window of `radius` along the
+    /// wall (crate::sensors); 0 on a dry wall.
+    pub fn wall_pressure(&self, points: &[Vector<D>], radius: f64) -> Vec<f64> {
+        let loads = self.engine.wall_loads(&self.particles.x);
+        points
+            .par_iter()
+            .map(|s| sensors::wall_pressure(&loads, s, radius, |d| self.domain.minimum_image(d)))
             .collect()
     }
 

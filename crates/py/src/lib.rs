@@ -81,6 +81,17 @@ fn overrides(d: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<String>> {
     Ok(out)
 }
 
+/// The coordinates of an (M, d) array of points, flattened.
+fn point_array(py: Python<'_>, points: &Bound<'_, PyAny>, d: usize) -> PyResult<Vec<f64>> {
+    let (values, shape) = float_array(py, points, "points")?;
+    if shape.len() != 2 || shape[1] != d {
+        return Err(PyValueError::new_err(format!(
+            "points must have shape (M, {d}), got {shape:?}"
+        )));
+    }
+    Ok(values)
+}
+
 /// A numpy-compatible object as contiguous float64 values and its shape.
 fn float_array(
     py: Python<'_>,
@@ -520,16 +531,38 @@ impl PySimulation {
         py: Python<'py>,
         points: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (values, shape) = float_array(py, points, "points")?;
         let d = self.case.spec.dimension;
-        if shape.len() != 2 || shape[1] != d {
+        let values = point_array(py, points, d)?;
+        let p = with_simulation!(&self.sim, s => {
+            let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
+            py.detach(|| s.probe_pressure(&pts))
+        });
+        Ok(PyArray1::from_vec(py, p))
+    }
+
+    /// Pressure on wall sensors at `points` ((M, d) array, on a wall surface): the normal
+    /// force the walls took from the fluid in the last step per unit area, over a window of
+    /// `radius` along the wall (default: the kernel support 2h); 0 on a dry wall.
+    #[pyo3(signature = (points, radius=None))]
+    fn wall_pressure<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'_, PyAny>,
+        radius: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let d = self.case.spec.dimension;
+        let values = point_array(py, points, d)?;
+        if let Some(r) = radius
+            && !(r > 0.0 && r.is_finite())
+        {
             return Err(PyValueError::new_err(format!(
-                "points must have shape (M, {d}), got {shape:?}"
+                "radius = {r}: the sensor window radius must be a positive number"
             )));
         }
         let p = with_simulation!(&self.sim, s => {
             let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
-            py.detach(|| s.probe_pressure(&pts))
+            let r = radius.unwrap_or(2.0 * s.smoothing_length());
+            py.detach(|| s.wall_pressure(&pts, r))
         });
         Ok(PyArray1::from_vec(py, p))
     }

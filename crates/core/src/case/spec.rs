@@ -51,6 +51,12 @@ pub struct MonitorSpec {
     /// Points where the pressure is Shepard-interpolated, p = Σ ω_j p_j W_j / Σ ω_j W_j.
     #[serde(default)]
     pub pressure: Vec<Vec<f64>>,
+    /// Wall pressure sensors: points on a wall surface where the normal force the wall takes
+    /// from the fluid is read per unit area (crate::sensors) — what a transducer measures.
+    #[serde(default)]
+    pub wall_pressure: Vec<Vec<f64>>,
+    /// Radius of the sensors' window along the wall (absent: the kernel support 2h).
+    pub sensor_radius: Option<f64>,
     /// The surge front along this axis: the largest coordinate of any fluid particle.
     pub front: Option<Axis>,
     /// Free-surface height at these horizontal positions (D − 1 coordinates each): the highest

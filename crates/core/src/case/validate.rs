@@ -212,6 +212,18 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         for (k, point) in m.pressure.iter().enumerate() {
             c.vector(&format!("monitor.pressure.{k}"), point)?;
         }
+        for (k, point) in m.wall_pressure.iter().enumerate() {
+            c.vector(&format!("monitor.wall_pressure.{k}"), point)?;
+        }
+        if !m.wall_pressure.is_empty() && s.wall.is_empty() {
+            return Err(c.fail(
+                "monitor.wall_pressure",
+                "the case has no walls to sense; add a [[wall]] or use monitor.pressure (points in the fluid)".into(),
+            ));
+        }
+        if let Some(r) = m.sensor_radius {
+            c.positive("monitor.sensor_radius", r, "the sensor window radius (m)")?;
+        }
         if let Some(axis) = m.front
             && axis.index() >= s.dimension
         {

@@ -1,0 +1,138 @@
+//! Wall pressure sensors: the pressure a patch of wall feels, read from the forces the
+//! fluid–wall pairs put on it (the normal force per unit area, as a transducer measures it).
+//!
+//! Why not the fluid pressure next to the wall: in SPH-ALE the wall stops the fluid through the
+//! pair pressure p* = ½(p_i + p_w) + ρ_i c_i v_n of the mirror-state Riemann problem
+//! (crate::walls), not only through the fluid's own pressure. Where a stream turns at a wall,
+//! as in a dam-break impact, the acoustic part ρ c v_n carries much of the load, and the fluid
+//! pressure Shepard-averaged at the wall then accounts for about half of the momentum the wall
+//! takes (measured on the tank impact: 380–550 N/m against an incoming momentum flux of about
+//! 1000 N/m), so a point probe reads half the load. The force reading is consistent by
+//! construction: summed over the whole wall it is the force that changes the fluid's momentum.
+//!
+//! A sensor at point s on a wall with normal n (into the fluid) reads
+//!
+//!   p_s = Σ_pairs −(F · n) φ(t),
+//!
+//! F the force of one fluid–wall pair on the wall in the last evaluated stage, t the offset
+//! along the wall from s to the point half-way between the pair, and φ a Wendland C2 weight of
+//! radius R on the wall surface normalised to unit integral (a line in 2D, a disc in 3D), so a
+//! uniform load p reads p. Only pairs whose wall particle faces the same way as the sensor's
+//! wall (normals within 25°) count, so a sensor near a corner does not read the other face; its
+//! window then reaches past the corner and reads low by the part of φ beyond it.
+
+use crate::Vector;
+use std::f64::consts::PI;
+
+/// The load one fluid–wall pair put on the wall in the last evaluated stage.
+#[derive(Clone, Copy, Debug)]
+pub struct WallLoad<const D: usize> {
+    /// The point half-way between the fluid particle and the wall particle.
+    pub at: Vector<D>,
+    /// The wall particle's unit normal, into the fluid.
+    pub normal: Vector<D>,
+    /// The force on the wall.
+    pub force: Vector<D>,
+}
+
+/// Normals within this cosine (25°) belong to the same face of a wall.
+const SAME_FACE: f64 = 0.906;
+
+/// The sensor weight φ(|t|) of radius `radius` on a (D − 1)-dimensional wall, ∫φ dA = 1.
+fn weight<const D: usize>(t: f64, radius: f64) -> f64 {
+    let q = t / radius;
+    if q >= 1.0 {
+        return 0.0;
+    }
+    match D {
+        2 => 1.25 / radius * (1.0 - q).powi(3) * (1.0 + 3.0 * q),
+        3 => 7.0 / (PI * radius * radius) * (1.0 - q).powi(4) * (1.0 + 4.0 * q),
+        // A 1D case has no wall surface to spread over: the force itself is the pressure.
+        _ => 1.0,
+    }
+}
+
+/// The reading of a sensor at `at` with window radius `radius` from the pair loads, `offset`
+/// giving the separation of two points (the domain's minimum image). 0 when no pair loads the
+/// wall there (a dry sensor feels the ambient pressure, zero gauge).
+pub fn wall_pressure<const D: usize>(
+    loads: &[WallLoad<D>],
+    at: &Vector<D>,
+    radius: f64,
+    offset: impl Fn(Vector<D>) -> Vector<D>,
+) -> f64 {
+    // The sensor's wall is the one of the nearest loaded pair.
+    let nearest = loads
+        .iter()
+        .map(|l| (offset(l.at - at).norm_squared(), l))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let Some((_, near)) = nearest else {
+        return 0.0;
+    };
+    let n = near.normal;
+    loads
+        .iter()
+        .filter(|l| l.normal.dot(&n) > SAME_FACE)
+        .map(|l| {
+            let d = offset(l.at - at);
+            let t = (d - n * d.dot(&n)).norm();
+            -l.force.dot(&n) * weight::<D>(t, radius)
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn integral_2d(radius: f64) -> f64 {
+        let k = 20_000;
+        let dt = 2.0 * radius / k as f64;
+        (0..k)
+            .map(|i| weight::<2>((-radius + (i as f64 + 0.5) * dt).abs(), radius) * dt)
+            .sum()
+    }
+
+    #[test]
+    fn the_weights_integrate_to_one() {
+        assert!((integral_2d(0.3) - 1.0).abs() < 1e-6);
+        let (k, radius) = (4000, 0.7);
+        let dr = radius / k as f64;
+        let disc: f64 = (0..k)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                weight::<3>(r, radius) * 2.0 * PI * r * dr
+            })
+            .sum();
+        assert!((disc - 1.0).abs() < 1e-6);
+    }
+
+    /// A uniform load p on a floor (normal +y), as pairs spread along it at spacing dx, each
+    /// pushing p·dx downwards, reads p; a second face (a wall at x = 0, normal +x) next to it
+    /// does not count, and a sensor away from every load reads 0.
+    #[test]
+    fn a_uniform_load_reads_its_pressure_and_other_faces_do_not_count() {
+        let (p, dx) = (3.0, 0.01);
+        let mut loads: Vec<WallLoad<2>> = (0..400)
+            .map(|k| WallLoad {
+                at: Vector::<2>::new(0.005 + k as f64 * dx, -0.002),
+                normal: Vector::<2>::new(0.0, 1.0),
+                force: Vector::<2>::new(0.0, -p * dx),
+            })
+            .collect();
+        loads.extend((0..50).map(|k| WallLoad {
+            at: Vector::<2>::new(-0.002, 0.005 + k as f64 * dx),
+            normal: Vector::<2>::new(1.0, 0.0),
+            force: Vector::<2>::new(-7.0 * dx, 0.0),
+        }));
+        let same = |d| d;
+        let reading = wall_pressure(&loads, &Vector::<2>::new(2.0, 0.0), 0.05, same);
+        assert!((reading - p).abs() < 1e-3 * p, "{reading}");
+        let side = wall_pressure(&loads, &Vector::<2>::new(0.0, 0.3), 0.05, same);
+        assert!((side - 7.0).abs() < 1e-2, "{side}");
+        assert_eq!(
+            wall_pressure(&[], &Vector::<2>::new(0.0, 0.3), 0.05, same),
+            0.0
+        );
+    }
+}
