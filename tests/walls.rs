@@ -534,8 +534,9 @@ fn tank_impact_follows_the_experiments() {
         let sensor = [Vector::<2>::new(5.366 * h, 0.2 * h)];
         let radius = 2.0 * sim.smoothing_length();
         let mut signal = Vec::new();
-        let mut next = 0.0;
+        let (mut next, mut leak) = (0.0, 0.0f64);
         sim.advance_to(8.0 / scale, |s, _| {
+            leak = leak.max(penetration(s, [0.0, 0.0], [5.366 * h, 3.0 * h]));
             if s.time >= next {
                 signal.push((
                     s.time * scale,
@@ -550,6 +551,10 @@ fn tank_impact_follows_the_experiments() {
         let what = format!("tank impact {extra:?}");
         eprintln!(
             "{what}: onset {onset:.3}, mean {mean:.3}, second peak {second:.3}, noise rms {noise:.3}"
+        );
+        assert!(
+            leak == 0.0,
+            "{what}: a fluid particle crossed a wall by {leak}"
         );
         assert!((2.35..=2.65).contains(&onset), "{what}: onset {onset}");
         assert!((0.47..=0.61).contains(&mean), "{what}: mean {mean}");

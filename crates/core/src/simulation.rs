@@ -42,6 +42,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     fn kernel_value(&self, r: f64) -> f64;
     /// The loads of the last evaluation's fluid–wall pairs on the walls (crate::sensors).
     fn wall_loads(&self, x: &[Vector<D>]) -> Vec<WallLoad<D>>;
+    /// Puts back fluid particles that crossed a wall surface in the step (Walls::contain).
+    fn contain(&self, state: &mut State<D>);
 }
 
 struct SchemeEngine<K: Kernel, E, F, A, const D: usize> {
@@ -75,6 +77,9 @@ where
     }
     fn wall_loads(&self, x: &[Vector<D>]) -> Vec<WallLoad<D>> {
         self.scheme.wall_loads(x, &self.workspace)
+    }
+    fn contain(&self, state: &mut State<D>) {
+        self.scheme.walls.contain(state);
     }
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
@@ -377,6 +382,7 @@ impl<const D: usize> Simulation<D> {
                 engine.evaluate(s, domain, transport, r, &mut |_| dt);
             },
         );
+        self.engine.contain(&mut self.u);
         if let Some(bad) = self.first_invalid() {
             return Err(self.instability(bad, dt));
         }

@@ -67,6 +67,26 @@ pub struct Walls<const D: usize> {
     pub mirrors: Vec<MirrorPlane<D>>,
     /// The ghosts of this stage (empty in the scene's own copy).
     ghosts: Vec<Ghost<D>>,
+    /// The wall surfaces no fluid particle may cross ([`Walls::contain`]): tank faces and
+    /// planes, whatever their model, and the boxes of solid blocks.
+    pub surfaces: Vec<MirrorPlane<D>>,
+    /// See `surfaces`.
+    pub blocks: Vec<Block<D>>,
+    /// A particle further than this (the kernel support) behind a surface went round it — over
+    /// an open top — not through it, and is left alone.
+    pub reach: f64,
+}
+
+/// A solid block [lo, hi] the fluid stays out of, along the axes marked `solid` (a block
+/// spanning a periodic axis has no faces there).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block<const D: usize> {
+    /// Lower corner.
+    pub lo: Vector<D>,
+    /// Upper corner.
+    pub hi: Vector<D>,
+    /// Axes along which the block has faces.
+    pub solid: [bool; D],
 }
 
 impl<const D: usize> Default for Walls<D> {
@@ -85,6 +105,9 @@ impl<const D: usize> Walls<D> {
             p_floor: 0.0,
             mirrors: Vec::new(),
             ghosts: Vec::new(),
+            surfaces: Vec::new(),
+            blocks: Vec::new(),
+            reach: 0.0,
         }
     }
 
@@ -103,7 +126,55 @@ impl<const D: usize> Walls<D> {
             p_floor,
             mirrors,
             ghosts: Vec::new(),
+            surfaces: Vec::new(),
+            blocks: Vec::new(),
+            reach: 0.0,
         }
+    }
+
+    /// Puts back every fluid particle of `state` that has crossed a wall surface during the
+    /// step: its centre is reflected back across the surface and its velocity's outward
+    /// normal component reversed (an elastic bounce: mass, volume and energy unchanged; the
+    /// wall takes the momentum, as it does through the pair pressure). The pair pressure keeps
+    /// ordinary particles off the walls; this catches the few it cannot hold — in the
+    /// dam-break impact, particles drained to a small fraction of their volume or mass in the
+    /// downstream corner slipped between the wall particles and fell out of the tank.
+    pub fn contain(&self, state: &mut State<D>) {
+        if self.surfaces.is_empty() && self.blocks.is_empty() {
+            return;
+        }
+        let fluid = self.fluid(state.len());
+        let (x, momentum) = (&mut state.x[..fluid], &mut state.momentum[..fluid]);
+        x.par_iter_mut()
+            .zip(momentum.par_iter_mut())
+            .for_each(|(x, q)| {
+                for face in &self.surfaces {
+                    let inside = (0..D).all(|a| x[a] >= face.lo[a] && x[a] <= face.hi[a]);
+                    let depth = (*x - face.point).dot(&face.normal);
+                    if inside && depth < 0.0 && depth > -self.reach {
+                        bounce(x, q, &face.normal, depth);
+                    }
+                }
+                for block in &self.blocks {
+                    let inside = (0..D)
+                        .all(|a| !block.solid[a] || (x[a] > block.lo[a] && x[a] < block.hi[a]));
+                    if !inside {
+                        continue;
+                    }
+                    // Out through the nearest face.
+                    let (mut depth, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
+                    for a in (0..D).filter(|&a| block.solid[a]) {
+                        for (d, sign) in [(x[a] - block.lo[a], -1.0), (block.hi[a] - x[a], 1.0)] {
+                            if d < depth {
+                                depth = d;
+                                normal = Vector::<D>::zeros();
+                                normal[a] = sign;
+                            }
+                        }
+                    }
+                    bounce(x, q, &normal, -depth);
+                }
+            });
     }
 
     /// Number of fluid particles in a set of `n`.
@@ -242,6 +313,16 @@ impl<const D: usize> Walls<D> {
     }
 }
 
+/// Reflects a particle `depth` (< 0) behind a surface of unit normal `n` back across it and
+/// reverses the momentum's component against n.
+fn bounce<const D: usize>(x: &mut Vector<D>, q: &mut Vector<D>, n: &Vector<D>, depth: f64) {
+    *x -= n * (2.0 * depth);
+    let qn = q.dot(n);
+    if qn < 0.0 {
+        *q -= n * (2.0 * qn);
+    }
+}
+
 /// The fluid–wall pair gradient: B_i ∇W_iw for a dummy particle — one-sided, because the wall
 /// absorbs momentum anyway and a dummy particle's own B (from fluid neighbours only) means
 /// nothing — and ½(B_i + B_g)∇W_ig for a ghost, whose B is its source's mirrored, as between
@@ -260,5 +341,50 @@ pub fn wall_gradient<const D: usize>(
         (b[i] + b[w]) * grad * 0.5
     } else {
         b[i] * grad
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A floor (y = 0, normal +y) and a solid block [1, 2]²: a particle that has just crossed
+    /// the floor bounces back, one inside the block leaves through its nearest face, one
+    /// deeper than the reach behind the floor (gone round it) and one in the fluid stay.
+    #[test]
+    fn particles_that_crossed_a_wall_are_put_back() {
+        let v = Vector::<2>::new;
+        let mut walls = Walls::<2>::new(4, Vec::new(), Vec::new(), 0.0, Vec::new());
+        let unbounded = Vector::<2>::repeat(f64::INFINITY);
+        walls.surfaces = vec![MirrorPlane::new(
+            v(0.0, 0.0),
+            v(0.0, 1.0),
+            false,
+            -unbounded,
+            unbounded,
+        )];
+        walls.blocks = vec![Block {
+            lo: v(1.0, 1.0),
+            hi: v(2.0, 2.0),
+            solid: [true, true],
+        }];
+        walls.reach = 0.1;
+        let x = vec![v(0.3, -0.01), v(1.9, 1.4), v(0.5, -0.5), v(0.5, 0.5)];
+        let momentum = vec![v(1.0, -2.0), v(3.0, 0.5), v(0.0, -1.0), v(0.0, -1.0)];
+        let mut state = State {
+            x: x.clone(),
+            omega: vec![1.0; 4],
+            mass: vec![1.0; 4],
+            momentum: momentum.clone(),
+        };
+        walls.contain(&mut state);
+        assert!((state.x[0] - v(0.3, 0.01)).norm() < 1e-15);
+        assert_eq!(state.momentum[0], v(1.0, 2.0));
+        // Nearest face of the block: x = 2, 0.1 away; moving out already, so no reversal.
+        assert!((state.x[1] - v(2.1, 1.4)).norm() < 1e-15);
+        assert_eq!(state.momentum[1], v(3.0, 0.5));
+        assert_eq!(state.x[2..], x[2..]);
+        assert_eq!(state.momentum[2..], momentum[2..]);
+        assert_eq!(state.mass, vec![1.0; 4]);
     }
 }

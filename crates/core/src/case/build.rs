@@ -4,9 +4,9 @@
 use super::profiles::{hydrostatic_density, rotating_patch_pressure};
 use super::spec::{
     EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
-    ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind,
+    ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind, WallSpec,
 };
-use super::wall_lattice::{mirror_planes, wall_particles};
+use super::wall_lattice::{mirror_planes, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
 use crate::eos::{EquationOfState, IdealGas, Linear, Tait};
 use crate::flux::{
@@ -21,7 +21,7 @@ use crate::scheme::{FluidScheme, Physics};
 use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
 use crate::transport::{Eulerian, Lagrangian, Shifting, TransportVelocity, Xsph};
 use crate::viscosity::Viscosity;
-use crate::walls::Walls;
+use crate::walls::{Block, Walls};
 use crate::{Domain, Vector};
 use rayon::prelude::*;
 
@@ -355,7 +355,26 @@ fn fill<const D: usize, E: EquationOfState>(
         .collect();
     let p_floor = eos.pressure(eos.reference_density()).min(0.0);
     let mut walls = Walls::new(fluid, Vec::new(), Vec::new(), p_floor, mirrors);
-    let periodic = std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a]));
+    let periodic: [bool; D] =
+        std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a]));
+    walls.surfaces = s
+        .wall
+        .iter()
+        .flat_map(|wall| surface_planes::<D>(wall, support, &centroid))
+        .collect();
+    walls.blocks = s
+        .wall
+        .iter()
+        .filter_map(|wall| match wall {
+            WallSpec::Block { min, max, .. } => Some(Block {
+                lo: Vector::<D>::from_column_slice(&min[..D]),
+                hi: Vector::<D>::from_column_slice(&max[..D]),
+                solid: periodic.map(|p| !p),
+            }),
+            _ => None,
+        })
+        .collect();
+    walls.reach = support;
     for wall in &s.wall {
         for w in wall_particles::<D>(wall, s.resolution.dx, layers, periodic) {
             let zero = Vector::<D>::zeros();

@@ -123,6 +123,23 @@ pub(super) fn mirror_planes<const D: usize>(
     reach: f64,
     fluid_side: &Vector<D>,
 ) -> Vec<MirrorPlane<D>> {
+    match wall {
+        WallSpec::Tank {
+            model: WallModel::Particles,
+            ..
+        } => Vec::new(),
+        _ => surface_planes(wall, reach, fluid_side),
+    }
+}
+
+/// The planar surfaces of `wall` whatever its model, as in `mirror_planes`: a tank's closed
+/// faces (extents widened by `reach`) or a plane; none for a block (crate::walls keeps fluid
+/// out of blocks by their box).
+pub(super) fn surface_planes<const D: usize>(
+    wall: &WallSpec,
+    reach: f64,
+    fluid_side: &Vector<D>,
+) -> Vec<MirrorPlane<D>> {
     let unbounded = Vector::<D>::repeat(f64::INFINITY);
     match wall {
         WallSpec::Tank {
@@ -130,7 +147,7 @@ pub(super) fn mirror_planes<const D: usize>(
             max,
             open,
             slip,
-            model: WallModel::Mirror,
+            ..
         } => {
             let lo = Vector::<D>::from_column_slice(&min[..D]);
             let hi = Vector::<D>::from_column_slice(&max[..D]);
