@@ -520,9 +520,9 @@ fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
 /// The tank impact as the case file runs it (H/Δx = 40; MUSCL-HLLC at cfl 0.1, at which its
 /// downstream corner holds) against CASES §4b's goals on the wall sensor at 0.2 H, with
 /// "without particle-scale noise" read as an rms about the 0.2-wide running mean below
-/// 0.1 ρ0gH (a fifth of the mean load). Fails today: γ-SPH-ALE's second peak comes at 6.35
-/// and its signal rings (rms 0.13); MUSCL-HLLC's front is late (onset 2.78, second peak 6.79)
-/// — README, "Walls".
+/// 0.1 ρ0gH (a fifth of the mean load), and no particle leaving the tank. Fails today:
+/// γ-SPH-ALE's second peak comes at 6.34 and its signal rings (rms 0.110); MUSCL-HLLC's front
+/// is late (onset 2.78) and its mean load at 0.620 — README, "Walls".
 #[test]
 #[ignore = "open validation run (~45 min): second peak, noise, HLLC onset"]
 fn tank_impact_follows_the_experiments() {
