@@ -30,6 +30,10 @@
 //! pressurised tank the pressure near the lid is legitimately below p(ρ0); a floor at p(ρ0)
 //! clipped it there, and the tank at rest started to circulate from its top corners.
 //!
+//! Walls also keep the fluid in kinematically ([`Walls::contain`]): a particle whose centre
+//! crossed a wall surface in a step bounces back. The pair pressure alone let particles
+//! drained to a small volume or mass slip between the dummy particles in violent flows.
+//!
 //! Mirror walls (crate::mirror) use the same exchange with ghost particles in place of the
 //! dummy ones: the ghosts follow the dummy particles in the index order, are made at every
 //! stage, and take their source's mirrored state instead of a Shepard average.
