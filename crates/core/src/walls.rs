@@ -93,6 +93,24 @@ pub struct Block<const D: usize> {
     pub solid: [bool; D],
 }
 
+impl<const D: usize> Block<D> {
+    /// For a point inside the block: its depth below the nearest face and that face's
+    /// outward unit normal (the way out, and the normal of a wall particle there).
+    pub fn nearest_face(&self, x: &Vector<D>) -> (f64, Vector<D>) {
+        let (mut depth, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
+        for a in (0..D).filter(|&a| self.solid[a]) {
+            for (d, sign) in [(x[a] - self.lo[a], -1.0), (self.hi[a] - x[a], 1.0)] {
+                if d < depth {
+                    depth = d;
+                    normal = Vector::<D>::zeros();
+                    normal[a] = sign;
+                }
+            }
+        }
+        (depth, normal)
+    }
+}
+
 impl<const D: usize> Default for Walls<D> {
     fn default() -> Self {
         Self::none()
@@ -165,17 +183,7 @@ impl<const D: usize> Walls<D> {
                     if !inside {
                         continue;
                     }
-                    // Out through the nearest face.
-                    let (mut depth, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
-                    for a in (0..D).filter(|&a| block.solid[a]) {
-                        for (d, sign) in [(x[a] - block.lo[a], -1.0), (block.hi[a] - x[a], 1.0)] {
-                            if d < depth {
-                                depth = d;
-                                normal = Vector::<D>::zeros();
-                                normal[a] = sign;
-                            }
-                        }
-                    }
+                    let (depth, normal) = block.nearest_face(x);
                     bounce(x, q, &normal, -depth);
                 }
             });

@@ -4,7 +4,7 @@
 use super::spec::{SlipKind, WallModel, WallSpec};
 use crate::Vector;
 use crate::mirror::MirrorPlane;
-use crate::walls::Slip;
+use crate::walls::{Block, Slip};
 
 /// One wall particle: position, unit normal into the fluid, volume, slip.
 pub(super) struct WallParticle<const D: usize> {
@@ -76,17 +76,12 @@ pub(super) fn wall_particles<const D: usize>(
             }
             // Inside a block: out through its nearest face.
             WallSpec::Block { .. } => {
-                let (mut best, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
-                for a in (0..D).filter(|&a| !periodic[a]) {
-                    for (depth, sign) in [(x[a] - lo[a], -1.0), (hi[a] - x[a], 1.0)] {
-                        if depth < best {
-                            best = depth;
-                            normal = Vector::<D>::zeros();
-                            normal[a] = sign;
-                        }
-                    }
-                }
-                Some(normal)
+                let block = Block {
+                    lo,
+                    hi,
+                    solid: periodic.map(|p| !p),
+                };
+                Some(block.nearest_face(&x).1)
             }
             _ => None,
         };
