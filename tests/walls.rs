@@ -403,12 +403,11 @@ end = 1.0
     }
 }
 
-/// CASES §3 with MUSCL-HLLC on the case file's mirror walls. It fails today: the bottom
-/// pressure is right but the fluid keeps moving at 2–4e-3 √(gH) (goal 1e-3), with a slow
-/// circulation from the contact lines — README, "Walls". This is the test that will say when
-/// that is mended.
+/// CASES §3 with MUSCL-HLLC on the case file's mirror walls. Measured at H/Δx = 20: max |v|
+/// after start-up 4.8e-4 √(gH), bottom error 0.49 %. It needs the hydrostatic reconstruction
+/// of the first-order states (crates/core/src/flux/hllc.rs): without it the HLL mass flux of
+/// the hydrostatic density jump kept the surface rows oscillating at 3.7e-3 √(gH).
 #[test]
-#[ignore = "open: MUSCL-HLLC's residual speed is above the goal"]
 fn muscl_hllc_holds_the_hydrostatic_tank_at_rest() {
     hydrostatic("hllc");
 }

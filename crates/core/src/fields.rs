@@ -29,6 +29,8 @@ pub struct Fields<const D: usize> {
     pub grad_rho: Vec<Vector<D>>,
     /// Renormalised velocity gradient, `grad_v[i][(a, b)]` = ∂v_a/∂x_b (MUSCL only).
     pub grad_v: Vec<Matrix<D>>,
+    /// Density gradient of hydrostatic equilibrium ρ g / c² (MUSCL-HLLC under gravity only).
+    pub hydrostatic_slope: Vec<Vector<D>>,
     /// Total potential Ψ = Φ(ρ) − g·x (γ-SPH-ALE only).
     pub psi: Vec<f64>,
     /// Stabilised pressure π (γ-SPH-ALE only).

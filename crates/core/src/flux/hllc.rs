@@ -7,6 +7,7 @@ use super::{NumericalFlux, PairFlux};
 use crate::Vector;
 use crate::eos::EquationOfState;
 use crate::fields::Fields;
+use rayon::prelude::*;
 
 /// One side of a pair Riemann problem.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,13 +84,22 @@ impl<L: Limiter> HllcFlux<L> {
         j: usize,
         rij: &Vector<D>,
     ) -> (RiemannState<D>, RiemannState<D>) {
+        // Piecewise-constant states, hydrostatically reconstructed under gravity (Audusse et
+        // al. 2004's idea): each density is carried to the midpoint along its own hydrostatic
+        // profile, so that a fluid at rest meets equal states there. Without it the HLL mass
+        // flux −½ c Δρ of the hydrostatic jump Δρ = ρ g·Δx / c² pumps mass upwards through
+        // every first-order pair and the surface layers of a tank at rest never settle.
+        let hydrostatic = |k: usize, towards: Vector<D>| match f.hydrostatic_slope.get(k) {
+            Some(slope) => f.rho[k] + 0.5 * slope.dot(&towards),
+            None => f.rho[k],
+        };
         let first = (
             RiemannState {
-                rho: f.rho[i],
+                rho: hydrostatic(i, -rij),
                 v: f.v[i],
             },
             RiemannState {
-                rho: f.rho[j],
+                rho: hydrostatic(j, *rij),
                 v: f.v[j],
             },
         );
@@ -111,6 +121,26 @@ impl<L: Limiter> HllcFlux<L> {
 
 impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
     const NEEDS_GRADIENTS: bool = L::SECOND_ORDER;
+
+    fn prepare<E: EquationOfState>(
+        &self,
+        _eos: &E,
+        f: &mut Fields<D>,
+        _x: &[Vector<D>],
+        gravity: Option<Vector<D>>,
+    ) {
+        let Some(g) = gravity else {
+            f.hydrostatic_slope.clear();
+            return;
+        };
+        let (rho, c) = (&f.rho, &f.c);
+        f.hydrostatic_slope.clear();
+        f.hydrostatic_slope.par_extend(
+            rho.par_iter()
+                .zip(c.par_iter())
+                .map(|(rho, c)| g * (rho / (c * c))),
+        );
+    }
 
     #[inline]
     fn pair_flux<E: EquationOfState>(
@@ -141,6 +171,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
 mod tests {
     use super::*;
     use crate::eos::{Linear, Tait};
+    use crate::flux::FirstOrder;
     use proptest::prelude::*;
 
     fn state(rho: f64, vx: f64, vy: f64) -> RiemannState<2> {
@@ -192,6 +223,44 @@ mod tests {
             prop_assert!((m + m2).abs() <= scale, "{m} vs {m2}");
             prop_assert!((q + q2).norm() <= scale, "{q} vs {q2}");
         }
+    }
+
+    /// Two particles at rest one above the other with the exact hydrostatic Tait densities:
+    /// the first-order pair exchanges no mass under gravity (to the O(Δx²) curvature of ρ(z)),
+    /// and does without the hydrostatic reconstruction (the check that the test can fail).
+    #[test]
+    fn fluid_at_rest_under_gravity_exchanges_no_mass() {
+        let eos = Tait::new(1000.0, 30.0, 7.0, 0.0);
+        let g = Vector::<2>::new(0.0, -9.81);
+        let dz = 0.02;
+        let mut f = Fields::<2>::default();
+        f.resize(2, false);
+        let x = [Vector::<2>::new(0.0, 0.5), Vector::<2>::new(0.0, 0.5 - dz)];
+        // Exact equilibrium of a barotropic fluid: Φ(ρ) − g·x is constant (Newton on Φ,
+        // dΦ/dρ = c²/ρ, from the upper particle at half depth).
+        f.rho[0] = eos.density(1000.0 * 9.81 * 0.5).unwrap();
+        let target = eos.enthalpy(f.rho[0]) + g.dot(&(x[1] - x[0]));
+        f.rho[1] = f.rho[0];
+        for _ in 0..20 {
+            let (_, c) = eos.pressure_and_sound_speed(f.rho[1]);
+            f.rho[1] -= (eos.enthalpy(f.rho[1]) - target) * f.rho[1] / (c * c);
+        }
+        for k in 0..2 {
+            (f.p[k], f.c[k]) = eos.pressure_and_sound_speed(f.rho[k]);
+        }
+        let flux = HllcFlux::<FirstOrder>::new(0.75);
+        let (rij, a) = (x[0] - x[1], Vector::<2>::new(0.0, -1.0));
+        // The HLL mass flux of the raw hydrostatic jump, ½ c Δρ.
+        let unbalanced = 0.5 * f.c[0] * (f.rho[1] - f.rho[0]);
+        NumericalFlux::<2>::prepare(&flux, &eos, &mut f, &x, None);
+        let raw = flux.pair_flux(&eos, &f, 0, 1, &rij, &a).mass;
+        assert!((raw.abs() - unbalanced).abs() < 1e-3 * unbalanced, "{raw} vs {unbalanced}");
+        NumericalFlux::<2>::prepare(&flux, &eos, &mut f, &x, Some(g));
+        let balanced = flux.pair_flux(&eos, &f, 0, 1, &rij, &a);
+        assert!(balanced.mass.abs() < 1e-6 * unbalanced, "{} vs {unbalanced}", balanced.mass);
+        // The pressure still holds the column: the momentum flux is the mean pressure.
+        let mean = 0.5 * (f.p[0] + f.p[1]);
+        assert!((balanced.momentum[1] + mean).abs() < 1e-3 * f.p[1]);
     }
 
     #[test]
