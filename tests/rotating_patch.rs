@@ -204,3 +204,36 @@ fn gamma_sph_ale_goals_at_l100() {
     );
     assert!((r_max - 1.47).abs() < 0.05 * 1.47, "r_max {r_max}");
 }
+
+/// The spread of the fluid's particle volumes, ω at the 99th over ω at the 1st percentile,
+/// after the patch at L/Δx = 25, M = 0.1, runs to tω = 1.5 shifted with `weight`.
+fn volume_spread(weight: &str) -> f64 {
+    let overrides = [
+        "scheme.flux=gamma".to_string(),
+        "resolution.dx=0.04".to_string(),
+        "time.end=1.5".to_string(),
+        format!("scheme.shift_weight={weight}"),
+    ];
+    let mut sim = build_2d(&load("rotating_patch.toml", &overrides), 2);
+    sim.advance_to(1.5, |_, _| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut omega = sim.particles.omega.clone();
+    omega.sort_by(f64::total_cmp);
+    let at = |q: f64| omega[((omega.len() - 1) as f64 * q).round() as usize];
+    at(0.99) / at(0.01)
+}
+
+/// Shifting by number density (`shift_weight = "uniform"`) keeps the particle volumes
+/// together where the default volume-weighted sum lets them drift apart at the free surface
+/// (crate::transport::ShiftWeight; in the tank impact the volumes spread over four decades).
+#[test]
+fn number_density_shifting_keeps_particle_volumes_together() {
+    let (volume, uniform) = (volume_spread("volume"), volume_spread("uniform"));
+    eprintln!(
+        "ω spread (99th / 1st percentile) at tω = 1.5: volume-weighted {volume:.3}, uniform {uniform:.3}"
+    );
+    assert!(
+        uniform < 0.8 * volume,
+        "uniform {uniform} vs volume {volume}"
+    );
+}

@@ -472,7 +472,7 @@ fn column_collapse_front_follows_the_experiments() {
         // Z = 2 is reached at T = 1.66–1.72 in the three experimental sets (Koshizuka & Oka,
         // Martin & Moyce 1.125 in and 2.25 in). This coarse check only catches a front that is
         // grossly wrong (a sticky or leaking floor): the CASES goal (band ± 5 %, i.e.
-        // 1.58–1.81) is not met at a/Δx = 40 (1.51 γ-SPH-ALE, 1.50 MUSCL-HLLC, README).
+        // 1.58–1.81) is not met at a/Δx = 40 (1.51 γ-SPH-ALE, 1.52 MUSCL-HLLC, README).
         let t2 = arrival(&front, 2.0);
         eprintln!("{flux}: front reaches Z = 2 at T = {t2:.3}");
         assert!((1.25..=1.75).contains(&t2), "{flux}: Z = 2 at T = {t2}");
@@ -520,10 +520,10 @@ fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
 /// downstream corner holds) against CASES §4b's goals on the wall sensor at 0.2 H, with
 /// "without particle-scale noise" read as an rms about the 0.2-wide running mean below
 /// 0.1 ρ0gH (a fifth of the mean load), and no particle leaving the tank. Fails today:
-/// γ-SPH-ALE's second peak comes at 6.34 and its signal rings (rms 0.110); MUSCL-HLLC's front
-/// is late (onset 2.78) and its mean load at 0.620 — README, "Walls".
+/// γ-SPH-ALE's first rise is slow (onset 2.66) and its second peak comes at 6.36; MUSCL-HLLC's
+/// front is late (onset 2.79) — README, "Walls".
 #[test]
-#[ignore = "open validation run (~45 min): second peak, noise, HLLC onset"]
+#[ignore = "open validation run (~45 min): onsets, γ-SPH-ALE second peak"]
 fn tank_impact_follows_the_experiments() {
     let h = 0.6;
     let scale = (G / h).sqrt();

@@ -79,21 +79,61 @@ impl<const D: usize> TransportVelocity<D> for Xsph {
     }
 }
 
+/// The volume V_j a neighbour counts with in the shifting sum.
+pub trait ShiftWeight: Copy + Send + Sync + 'static {
+    /// V_j from the particle volumes `omega` and the lattice volume Δx^D.
+    fn volume(omega: &[f64], j: usize, reference: f64) -> f64;
+}
+
+/// V_j = ω_j (SCHEME §12 F4): the shift evens out the volume-weighted kernel sum Σ_j ω_j W_ij,
+/// the partition of unity the fluxes rely on. Sizes are left free: a neighbour with a large ω
+/// pushes the others away, its cell widens and the ALE volume equation makes it larger still.
+/// Measured: in violent flows the volumes spread apart (tank impact, t √(g/H) = 8: a tenth of
+/// the particles below 0.01 Δx², the largest 84 Δx²; README, "Walls").
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ParticleVolume;
+
+/// V_j = Δx^D: the shift evens out the number density, whatever the particles' volumes, so no
+/// volume feeds its own growth (the same tank impact: a tenth below 0.29 Δx², the largest
+/// 4.3 Δx², and half the wall-pressure noise). The particles' volumes then agree less well with
+/// their spacing; at low Mach number that costs energy (rotating patch, README).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UniformVolume;
+
+impl ShiftWeight for ParticleVolume {
+    #[inline]
+    fn volume(omega: &[f64], j: usize, _: f64) -> f64 {
+        omega[j]
+    }
+}
+
+impl ShiftWeight for UniformVolume {
+    #[inline]
+    fn volume(_: &[f64], _: usize, reference: f64) -> f64 {
+        reference
+    }
+}
+
 /// Particle shifting as a transport velocity (SCHEME §5 with §12 F3–F5): v0 = v + δv_s,
-/// δv_s,i = −2h U_max Σ_j ω_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
+/// δv_s,i = −2h U_max Σ_j V_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
 /// global speed U_max = max_j |v_j| (a local speed switches the shift off at stagnation
 /// points, F4). At free surfaces (λ_min below `lambda_high`) only the tangential part is kept,
 /// and none below `lambda_low`. Next to a wall only the part along the wall is kept: wall
 /// particles count in the sum (so the wall does not look like a free surface), but a shift
 /// towards or away from the wall would compress the fluid against it or open a gap, since no
 /// fluid can follow from the wall side (a closed box with a density pulse gained 85 % of its
-/// energy that way). Purely Lagrangian particles clump under tension (F3).
+/// energy that way). Purely Lagrangian particles clump under tension (F3). The volume V_j a
+/// neighbour counts with is the `ShiftWeight` `W`.
 #[derive(Clone, Copy, Debug)]
-pub struct Shifting {
+pub struct Shifting<W: ShiftWeight> {
     /// Smoothing length h.
     pub h: f64,
     /// W(Δx), the kernel at the initial spacing.
     pub w_reference: f64,
+    /// Δx^D, the lattice's particle volume.
+    pub reference_volume: f64,
+    /// Which volume V_j a neighbour counts with.
+    pub weight: W,
     /// R of the anti-clumping term (0.2).
     pub r: f64,
     /// Its exponent n (4).
@@ -106,7 +146,7 @@ pub struct Shifting {
     pub lambda_high: f64,
 }
 
-impl<const D: usize> TransportVelocity<D> for Shifting {
+impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
     fn name(&self) -> &'static str {
         "shifting"
     }
@@ -123,7 +163,8 @@ impl<const D: usize> TransportVelocity<D> for Shifting {
             let mut sum = Vector::<D>::zeros();
             nl.for_each(i, |nb| {
                 let ratio = kern.w[nb.pair] / self.w_reference;
-                let weight = input.omega[nb.j] * (1.0 + self.r * ratio.powi(self.exponent));
+                let volume = W::volume(input.omega, nb.j, self.reference_volume);
+                let weight = volume * (1.0 + self.r * ratio.powi(self.exponent));
                 sum += kern.grad[nb.pair] * (nb.sign * weight);
             });
             let mut shift = sum * (-2.0 * self.h * u_max);

@@ -4,7 +4,8 @@
 use super::profiles::{hydrostatic_density, rotating_patch_pressure};
 use super::spec::{
     EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
-    ProfileSpec, ReconstructionKind, StepRuleKind, TransportKind, TransportedKind, WallSpec,
+    ProfileSpec, ReconstructionKind, ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
+    WallSpec,
 };
 use super::wall_lattice::{mirror_planes, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
@@ -19,7 +20,10 @@ use crate::renormalisation::lattice_surface_lambdas;
 use crate::renormalisation::{Plain, Symmetric};
 use crate::scheme::{FluidScheme, Physics};
 use crate::simulation::{Engine, Simulation, StepRule, TimeStepControl, engine};
-use crate::transport::{Eulerian, Lagrangian, Shifting, TransportVelocity, Xsph};
+use crate::transport::{
+    Eulerian, Lagrangian, ParticleVolume, ShiftWeight, Shifting, TransportVelocity, UniformVolume,
+    Xsph,
+};
 use crate::viscosity::Viscosity;
 use crate::walls::{Block, Walls};
 use crate::{Domain, Vector};
@@ -102,7 +106,10 @@ fn with_eos<const D: usize, E: EquationOfState>(
         TransportKind::Xsph => Box::new(Xsph {
             epsilon: s.scheme.xsph_epsilon,
         }),
-        TransportKind::Shifting => Box::new(shifting::<D>(case)),
+        TransportKind::Shifting => match s.scheme.shift_weight {
+            ShiftWeightKind::Volume => Box::new(shifting::<D, _>(case, ParticleVolume)),
+            ShiftWeightKind::Uniform => Box::new(shifting::<D, _>(case, UniformVolume)),
+        },
     };
     let integrator = match s.integrator() {
         IntegratorKind::Euler => Integrator::ForwardEuler,
@@ -132,7 +139,7 @@ fn with_eos<const D: usize, E: EquationOfState>(
 /// values of its kernel and h/Δx unless given: λ_low = half the surface layer's λ_min,
 /// λ_high = midway between the second layer's and the bulk's (0.25 and 0.94 for Wendland C2 at
 /// h/Δx = 1.33, where the prototype found 0.95 right, SCHEME §12 F5).
-fn shifting<const D: usize>(case: &Case) -> Shifting {
+fn shifting<const D: usize, W: ShiftWeight>(case: &Case, weight: W) -> Shifting<W> {
     let (s, sc) = (&case.spec, &case.spec.scheme);
     let h_over_dx = s.resolution.h_over_dx;
     let h = h_over_dx * s.resolution.dx;
@@ -156,6 +163,8 @@ fn shifting<const D: usize>(case: &Case) -> Shifting {
     Shifting {
         h,
         w_reference,
+        reference_volume: s.resolution.dx.powi(D as i32),
+        weight,
         r: sc.shift_r,
         exponent: sc.shift_exponent,
         clamp: sc.shift_clamp,

@@ -218,6 +218,8 @@ pub struct SchemeSpec {
     /// Shifting: [λ_low, λ_high] free-surface thresholds (default: derived from the lattice
     /// values of the kernel at this h/Δx, SCHEME §12 F5).
     pub shift_lambda: Option<[f64; 2]>,
+    /// Shifting: the volume a neighbour counts with (crate::transport::ShiftWeight).
+    pub shift_weight: ShiftWeightKind,
 }
 
 impl Default for SchemeSpec {
@@ -240,6 +242,7 @@ impl Default for SchemeSpec {
             shift_exponent: 4,
             shift_clamp: 0.4,
             shift_lambda: None,
+            shift_weight: ShiftWeightKind::Volume,
         }
     }
 }
@@ -318,6 +321,16 @@ pub enum TransportKind {
     Xsph,
     /// Particle shifting (SCHEME §12 F3–F5).
     Shifting,
+}
+
+/// The volume a neighbour counts with in the shifting sum.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ShiftWeightKind {
+    /// Its own volume ω_j (SCHEME §12 F4).
+    Volume,
+    /// The lattice volume Δx^D for all.
+    Uniform,
 }
 
 /// `[time]`.

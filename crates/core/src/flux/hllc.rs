@@ -254,10 +254,17 @@ mod tests {
         let unbalanced = 0.5 * f.c[0] * (f.rho[1] - f.rho[0]);
         NumericalFlux::<2>::prepare(&flux, &eos, &mut f, &x, None);
         let raw = flux.pair_flux(&eos, &f, 0, 1, &rij, &a).mass;
-        assert!((raw.abs() - unbalanced).abs() < 1e-3 * unbalanced, "{raw} vs {unbalanced}");
+        assert!(
+            (raw.abs() - unbalanced).abs() < 1e-3 * unbalanced,
+            "{raw} vs {unbalanced}"
+        );
         NumericalFlux::<2>::prepare(&flux, &eos, &mut f, &x, Some(g));
         let balanced = flux.pair_flux(&eos, &f, 0, 1, &rij, &a);
-        assert!(balanced.mass.abs() < 1e-6 * unbalanced, "{} vs {unbalanced}", balanced.mass);
+        assert!(
+            balanced.mass.abs() < 1e-6 * unbalanced,
+            "{} vs {unbalanced}",
+            balanced.mass
+        );
         // The pressure still holds the column: the momentum flux is the mean pressure.
         let mean = 0.5 * (f.p[0] + f.p[1]);
         assert!((balanced.momentum[1] + mean).abs() < 1e-3 * f.p[1]);
