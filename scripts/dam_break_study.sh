@@ -23,12 +23,8 @@ for label in "${labels[@]}"; do
         exit 2
     fi
     case=${BASH_REMATCH[1]} flux=${BASH_REMATCH[2]}
-    extra=()
-    # At SSP-RK2's default cfl 0.2 MUSCL-HLLC drains the tank impact's downstream bottom-corner
-    # particle at t √(g/H) = 5.5 (README, "Walls"); at 0.1 it runs through.
-    [ "$label" = dam_break_tank_hllc ] && extra=(--set time.cfl=0.1)
     mkdir -p "$out/$label"
     echo "== $label"
     ./target/release/sphale run "cases/$case.toml" --out "$out/$label" --quiet \
-        ${THREADS:+--threads $THREADS} --set scheme.flux="$flux" "${extra[@]}" 2>&1 | tee "$out/$label/log.txt"
+        ${THREADS:+--threads $THREADS} --set scheme.flux="$flux" 2>&1 | tee "$out/$label/log.txt"
 done

@@ -516,18 +516,17 @@ fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
     (onset, mean, second, noise)
 }
 
-/// The tank impact as the case file runs it (H/Δx = 40; MUSCL-HLLC at cfl 0.1, at which its
-/// downstream corner holds) against CASES §4b's goals on the wall sensor at 0.2 H, with
+/// The tank impact as the case file runs it (H/Δx = 40) against CASES §4b's goals on the wall sensor at 0.2 H, with
 /// "without particle-scale noise" read as an rms about the 0.2-wide running mean below
 /// 0.1 ρ0gH (a fifth of the mean load), and no particle leaving the tank. Fails today:
 /// γ-SPH-ALE's first rise is slow (onset 2.66) and its second peak comes at 6.36; MUSCL-HLLC's
-/// front is late (onset 2.79) — README, "Walls".
+/// front is late (onset 2.76) — README, "Walls".
 #[test]
 #[ignore = "open validation run (~45 min): onsets, γ-SPH-ALE second peak"]
 fn tank_impact_follows_the_experiments() {
     let h = 0.6;
     let scale = (G / h).sqrt();
-    for extra in [vec![], vec!["scheme.flux=hllc", "time.cfl=0.1"]] {
+    for extra in [vec![], vec!["scheme.flux=hllc"]] {
         let case = load("dam_break_tank.toml", &overrides(&extra));
         let mut sim = build_2d(&case, 2);
         let sensor = [Vector::<2>::new(5.366 * h, 0.2 * h)];
