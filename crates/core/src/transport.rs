@@ -96,7 +96,8 @@ pub struct ParticleVolume;
 /// V_j = Δx^D: the shift evens out the number density, whatever the particles' volumes, so no
 /// volume feeds its own growth (the same tank impact: a tenth below 0.29 Δx², the largest
 /// 4.3 Δx², and half the wall-pressure noise). The particles' volumes then agree less well with
-/// their spacing; at low Mach number that costs energy (rotating patch, README).
+/// their spacing; at low Mach number the rotating patch's centre pressure then depends more on
+/// the Mach number (README).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UniformVolume;
 
