@@ -93,18 +93,21 @@ impl<L: Limiter> HllcFlux<L> {
             Some(slope) => f.rho[k] + 0.5 * slope.dot(&towards),
             None => f.rho[k],
         };
-        let first = (
-            RiemannState {
-                rho: hydrostatic(i, -rij),
-                v: f.v[i],
-            },
-            RiemannState {
-                rho: hydrostatic(j, *rij),
-                v: f.v[j],
-            },
-        );
+        // Built only where used: most pairs of a second-order run never fall back.
+        let first = || {
+            (
+                RiemannState {
+                    rho: hydrostatic(i, -rij),
+                    v: f.v[i],
+                },
+                RiemannState {
+                    rho: hydrostatic(j, *rij),
+                    v: f.v[j],
+                },
+            )
+        };
         if !L::SECOND_ORDER || at_surface(f, i, j, self.surface_lambda) {
-            return first;
+            return first();
         }
         match (
             reconstruct_towards::<L, D>(f, i, j, &-rij),
@@ -114,7 +117,7 @@ impl<L: Limiter> HllcFlux<L> {
                 RiemannState { rho: rho_l, v: vl },
                 RiemannState { rho: rho_r, v: vr },
             ),
-            _ => first,
+            _ => first(),
         }
     }
 }
