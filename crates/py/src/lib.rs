@@ -4,10 +4,11 @@
 //! by cell), so they stay valid after the simulation moves on or is dropped.
 //!
 //! One file per Python class: [`case`] (`Case`), [`simulation`] (`Simulation`), [`results`]
-//! (`Results`, `read`); [`convert`] turns Python values into the engine's inputs.
+//! (`Results`, `read`); [`reference`] (exact solutions for error measures); [`convert`] turns Python values into the engine's inputs.
 
 mod case;
 mod convert;
+mod reference;
 mod results;
 mod simulation;
 
@@ -43,6 +44,7 @@ fn _sphale(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<results::PyResults>()?;
     m.add_function(wrap_pyfunction!(results::read, m)?)?;
+    m.add_function(wrap_pyfunction!(reference::exact_riemann, m)?)?;
     m.add("CaseError", m.py().get_type::<CaseError>())?;
     m.add("InstabilityError", m.py().get_type::<InstabilityError>())?;
     m.add("__version__", sphale_core::VERSION)?;

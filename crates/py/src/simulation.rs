@@ -323,6 +323,18 @@ impl PySimulation {
         with_simulation!(&self.sim, s => s.wall_bounces())
     }
 
+    /// Right-hand-side evaluations so far (one per stage of each step).
+    #[getter]
+    fn evaluations(&self) -> u64 {
+        with_simulation!(&self.sim, s => s.evaluations())
+    }
+
+    /// Neighbour pairs visited so far, summed over the evaluations (pair interactions).
+    #[getter]
+    fn pair_evaluations(&self) -> u64 {
+        with_simulation!(&self.sim, s => s.pair_evaluations())
+    }
+
     /// Pressure on wall sensors at `points` ((M, d) array, on a wall surface): the normal
     /// force the walls took from the fluid in the last step per unit area, over a window of
     /// `radius` along the wall (default: the kernel support 2h); 0 on a dry wall.

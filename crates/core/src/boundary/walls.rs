@@ -45,7 +45,7 @@
 use crate::boundary::mirror::{Ghost, MirrorPlane, ghosts};
 use crate::particles::neighbours::NeighbourList;
 use crate::physics::eos::EquationOfState;
-use crate::scheme::fields::{Fields, PairKernel};
+use crate::scheme::fields::Fields;
 use crate::time::integrators::State;
 use crate::{Matrix, Vector};
 use rayon::prelude::*;
@@ -215,6 +215,11 @@ impl<const D: usize> Walls<D> {
         self.first + self.slip.len()
     }
 
+    /// Whether this stage has mirror-wall ghosts.
+    pub fn has_ghosts(&self) -> bool {
+        !self.ghosts.is_empty()
+    }
+
     /// Gives each ghost its source's renormalisation matrix mapped by the reflection,
     /// B_g = R B_k Rᵀ — what it would compute in the mirrored flow — in place of the one its
     /// own truncated neighbourhood gave.
@@ -256,7 +261,6 @@ impl<const D: usize> Walls<D> {
         &self,
         eos: &E,
         nl: &NeighbourList<D>,
-        kern: &PairKernel<D>,
         gravity: Option<Vector<D>>,
         f: &mut Fields<D>,
     ) {
@@ -273,14 +277,13 @@ impl<const D: usize> Walls<D> {
             .into_par_iter()
             .map(|w| {
                 let (mut sw, mut sp, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
-                nl.for_each(w, |nb| {
-                    let weight = kern.w[nb.pair];
-                    // x_w − x_f: w is always the upper member of a fluid–wall pair.
-                    let r_wf = nl.pairs[nb.pair].rij * nb.sign;
-                    sw += weight;
-                    sp += weight * (f.p[nb.j] + f.rho[nb.j] * g.dot(&r_wf));
-                    sv += f.v[nb.j] * weight;
-                });
+                // A wall particle's row lists its fluid neighbours, rij = x_w − x_f.
+                for nb in nl.neighbours(w) {
+                    let j = nb.j as usize;
+                    sw += nb.w;
+                    sp += nb.w * (f.p[j] + f.rho[j] * g.dot(&nb.rij));
+                    sv += f.v[j] * nb.w;
+                }
                 if sw == 0.0 {
                     return (rho0, Vector::<D>::zeros());
                 }
@@ -315,9 +318,9 @@ impl<const D: usize> Walls<D> {
         f.wall_normal
             .par_extend((0..first).into_par_iter().map(|i| {
                 let mut normal = Vector::<D>::zeros();
-                nl.for_each_wall(i, |nb| {
-                    normal += self.normal[nb.j - first] * kern.w[nb.pair]
-                });
+                for nb in nl.wall_neighbours(i) {
+                    normal += self.normal[nb.j as usize - first] * nb.w;
+                }
                 normal
             }));
     }

@@ -1,7 +1,7 @@
 //! From a validated case to a running simulation: lattice filling, initial fields, and the
 //! one-time choice of the monomorphised scheme (dimension × EOS × kernel × flux × gradient).
 
-use super::profiles::{hydrostatic_density, rotating_patch_pressure};
+use super::profiles::{hydrostatic_density, rotating_patch_pressure, taylor_green};
 use super::spec::{
     EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
     ProfileSpec, ReconstructionKind, ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
@@ -476,6 +476,13 @@ fn initial_fields<const D: usize, E: EquationOfState>(
                 eos.pressure(eos.reference_density())
                     + rotating_patch_pressure(r[0], r[1], *omega, *side, eos.reference_density()),
             );
+            seed.density = None;
+        }
+        Some(ProfileSpec::TaylorGreen { speed, length }) => {
+            let rho0 = eos.reference_density();
+            let (v, p) = taylor_green(x[0], x[1], *speed, *length, rho0);
+            (seed.velocity[0], seed.velocity[1]) = (v[0], v[1]);
+            seed.pressure = Some(eos.pressure(rho0) + p);
             seed.density = None;
         }
         None => {}

@@ -23,6 +23,19 @@ pub fn rotating_patch_pressure(x: f64, y: f64, omega: f64, side: f64, rho: f64) 
     -32.0 * omega * omega * rho * sum
 }
 
+/// The Taylor–Green vortex of peak speed `speed` and period `length` at (x, y) at t = 0
+/// (docs/theory.md (12.3)): the velocity and the pressure relative to the background,
+/// −ρ U²/4 (cos 2kx + cos 2ky) with k = 2π/L. Under viscosity ν both decay, the velocity as
+/// e^(−2νk²t) and the pressure as its square.
+pub fn taylor_green(x: f64, y: f64, speed: f64, length: f64, rho: f64) -> ([f64; 2], f64) {
+    let k = 2.0 * std::f64::consts::PI / length;
+    let (sx, cx) = (k * x).sin_cos();
+    let (sy, cy) = (k * y).sin_cos();
+    let v = [-speed * cx * sy, speed * sx * cy];
+    let p = -0.25 * rho * speed * speed * ((2.0 * k * x).cos() + (2.0 * k * y).cos());
+    (v, p)
+}
+
 /// Density at `depth` below a free surface in exact hydrostatic balance for any barotropic
 /// EOS: ∇Φ = ∇p/ρ = g gives Φ(ρ) = Φ(ρ_s) + |g|·depth, with ρ_s = ρ0 at the surface.
 /// Solved by bisection (Φ is increasing); `None` if no density in (0, 100 ρ0] fits.
@@ -54,6 +67,34 @@ mod tests {
         let p = rotating_patch_pressure(0.0, 0.0, 1.0, 1.0, 1000.0);
         assert!((p / 1000.0 + 0.147343).abs() < 2e-6, "{}", p / 1000.0);
         assert!(rotating_patch_pressure(0.5, 0.1, 1.0, 1.0, 1000.0).abs() < 1e-9);
+    }
+
+    /// The pressure balances the convective acceleration: ∇p = −ρ (v·∇)v (central differences).
+    #[test]
+    fn taylor_green_pressure_balances_inertia() {
+        let (u, l, rho, e) = (1.3, 2.0, 1000.0, 1e-5);
+        let (x, y) = (0.37, 1.21);
+        let at = |x, y| taylor_green(x, y, u, l, rho);
+        let (v, _) = at(x, y);
+        for axis in 0..2 {
+            let d = |f: &dyn Fn(f64, f64) -> f64| {
+                let (dx, dy) = if axis == 0 { (e, 0.0) } else { (0.0, e) };
+                (f(x + dx, y + dy) - f(x - dx, y - dy)) / (2.0 * e)
+            };
+            let dp = d(&|x, y| at(x, y).1);
+            let dudx = d(&|x, y| at(x, y).0[0]);
+            // (v·∇)v needs both derivatives of the component `axis`.
+            let comp = |x: f64, y: f64| at(x, y).0[axis];
+            let gx = (comp(x + e, y) - comp(x - e, y)) / (2.0 * e);
+            let gy = (comp(x, y + e) - comp(x, y - e)) / (2.0 * e);
+            let accel = v[0] * gx + v[1] * gy;
+            assert!((dp + rho * accel).abs() < 1e-4 * rho, "axis {axis}: {dp} vs {}", -rho * accel);
+            // Divergence-free.
+            if axis == 0 {
+                let dvdy = (at(x, y + e).0[1] - at(x, y - e).0[1]) / (2.0 * e);
+                assert!((dudx + dvdy).abs() < 1e-8, "div v = {}", dudx + dvdy);
+            }
+        }
     }
 
     #[test]

@@ -345,7 +345,7 @@ pub struct TimeSpec {
     pub integrator: Option<IntegratorKind>,
     /// Step rule (default `courant` for HLLC, `geometric` for γ-SPH-ALE).
     pub step_rule: Option<StepRuleKind>,
-    /// Courant number of the rule (default 0.2 for `courant`, 0.15 for `geometric`).
+    /// Courant number of the rule (default 0.4 for `courant`, 0.3 for `geometric`).
     pub cfl: Option<f64>,
     /// Optional cap on Δt.
     pub max_dt: Option<f64>,
@@ -369,11 +369,14 @@ impl CaseSpec {
         })
     }
 
-    /// The Courant number, defaulted by rule (0.15 is the talk's γ-SPH-ALE value).
+    /// The Courant number, defaulted by rule. The talk's γ-SPH-ALE value is 0.15; 0.3 halves
+    /// the steps with every validation case passing (at 0.5 the hydrostatic tank loses
+    /// positivity within 70 steps), and MUSCL-HLLC with SSP-RK2 runs at 0.4
+    /// (docs/theory.md §5.8, §9.2, docs/performance.md).
     pub fn cfl(&self) -> f64 {
         self.time.cfl.unwrap_or(match self.step_rule() {
-            StepRuleKind::Courant => 0.2,
-            StepRuleKind::Geometric => 0.15,
+            StepRuleKind::Courant => 0.4,
+            StepRuleKind::Geometric => 0.3,
         })
     }
 }
@@ -578,5 +581,15 @@ pub enum ProfileSpec {
         side: f64,
         /// Centre (default: origin).
         centre: Option<Vec<f64>>,
+    },
+    /// The Taylor–Green vortex of period `length` (docs/theory.md (12.3)):
+    /// v = U (−cos kx sin ky, sin kx cos ky), k = 2π/L, and its pressure
+    /// p = p(ρ0) − ρ0 U²/4 (cos 2kx + cos 2ky), the exact decaying solution of the
+    /// incompressible Navier–Stokes equations in a periodic box of side L.
+    TaylorGreen {
+        /// Peak speed U.
+        speed: f64,
+        /// Period L (the box side).
+        length: f64,
     },
 }

@@ -504,6 +504,21 @@ fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseEr
                 c.vector(&key("profile.centre"), centre)?;
             }
         }
+        Some(ProfileSpec::TaylorGreen { speed, length }) => {
+            if d != 2 {
+                return Err(c.fail(
+                    &key("profile"),
+                    "the Taylor–Green vortex is a 2D case; set dimension = 2".to_string(),
+                ));
+            }
+            c.positive(&key("profile.length"), *length, "the vortex period")?;
+            if !speed.is_finite() {
+                return Err(c.fail(
+                    &key("profile.speed"),
+                    "must be a finite speed".to_string(),
+                ));
+            }
+        }
         None => {}
     }
     Ok(count)

@@ -115,7 +115,7 @@ impl<L: Limiter> GammaFlux<L> {
     }
 
     /// ρ and ρv of particle `k` reconstructed towards its partner at `towards` = x_partner − x_k.
-    #[inline]
+    #[inline(always)]
     fn transported_from<const D: usize>(
         &self,
         f: &Fields<D>,
@@ -181,7 +181,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn pair_flux<E: EquationOfState>(
         &self,
         _eos: &E,
@@ -210,8 +210,11 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
                 0.5 * (f.rho[i] + f.rho[j]),
                 (f.v[i] * f.rho[i] + f.v[j] * f.rho[j]) * 0.5,
             ),
-            _ if flow >= 0.0 => self.transported_from(f, i, j, &-rij),
-            _ => self.transported_from(f, j, i, rij),
+            _ => {
+                // The upwind member, picked without a branch on the (unpredictable) sign.
+                let (k, other, towards) = if flow >= 0.0 { (i, j, -rij) } else { (j, i, *rij) };
+                self.transported_from(f, k, other, &towards)
+            }
         };
         let mut pressure = 0.5 * (s.pi[i] + s.pi[j]);
         if self.beta > 0.0 {

@@ -158,7 +158,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
         );
     }
 
-    #[inline]
+    #[inline(always)]
     fn pair_flux<E: EquationOfState>(
         &self,
         eos: &E,

@@ -24,6 +24,23 @@ pub struct PairFlux<const D: usize> {
     pub momentum: Vector<D>,
 }
 
+impl<const D: usize> std::ops::Neg for PairFlux<D> {
+    type Output = Self;
+    /// The same exchange seen from the other member of the pair.
+    fn neg(self) -> Self {
+        Self {
+            mass: -self.mass,
+            momentum: -self.momentum,
+        }
+    }
+}
+
+impl<const D: usize> Default for PairFlux<D> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
 impl<const D: usize> PairFlux<D> {
     /// The zero flux.
     pub fn zero() -> Self {

@@ -53,27 +53,26 @@ impl Limiter for Minmod {
 impl Limiter for VanLeer {
     const NAME: &'static str = "van_leer";
     const SECOND_ORDER: bool = true;
-    #[inline]
+    #[inline(always)]
     fn limit(a: f64, b: f64) -> f64 {
-        if a * b <= 0.0 {
-            0.0
-        } else {
-            2.0 * a * b / (a + b)
-        }
+        // Both arms are computed and one selected: no branch on the data's sign.
+        let ab = a * b;
+        let harmonic = 2.0 * ab / (a + b);
+        if ab > 0.0 { harmonic } else { 0.0 }
     }
 }
 
 /// Half the limited increment towards the midpoint, docs/theory.md (4.3): with Δ = φ_j − φ_i
 /// and the particle's slope projected on x_j − x_i (`projected`), δ = 2·projected − Δ and the
 /// reconstructed value is φ_i + ½ L(δ, Δ) (for j use −Δ and the slope projected on x_i − x_j).
-#[inline]
+#[inline(always)]
 pub fn limited_slope<L: Limiter>(projected: f64, delta: f64) -> f64 {
     0.5 * L::limit(2.0 * projected - delta, delta)
 }
 
 /// Whether the pair (i, j) touches a free surface, where MUSCL falls back to first order
 /// (λ_min of either particle below `surface_lambda`, docs/theory.md §4.2).
-#[inline]
+#[inline(always)]
 pub fn at_surface<const D: usize>(f: &Fields<D>, i: usize, j: usize, surface_lambda: f64) -> bool {
     f.lambda[i] < surface_lambda || f.lambda[j] < surface_lambda
 }
@@ -82,7 +81,7 @@ pub fn at_surface<const D: usize>(f: &Fields<D>, i: usize, j: usize, surface_lam
 /// `towards` = x_other − x_k; `None` where the reconstructed density is not positive (the
 /// caller then falls back to first order). Shared by the Riemann states of MUSCL-HLLC and the
 /// upwind-MUSCL transported values of γ-SPH-ALE.
-#[inline]
+#[inline(always)]
 pub fn reconstruct_towards<L: Limiter, const D: usize>(
     f: &Fields<D>,
     k: usize,

@@ -1,27 +1,48 @@
 //! Cell-linked-list neighbour search over the kernel support, periodic in any axes.
 //!
-//! Each interacting pair is stored once (i < j) with its separation; every particle also knows
-//! the pairs in which it is the second member. Pair quantities are therefore computed once and
-//! gathered per particle, which makes the sums independent of the thread count.
+//! Every particle keeps its own row of neighbours, each with the separation and the kernel
+//! value and gradient as seen from that particle. A pair therefore appears in both rows, with
+//! rij and ∇W exactly negated (IEEE subtraction and the radial kernel are symmetric), so a
+//! pass that visits particle i reads one contiguous row instead of jumping through a pair
+//! list. Rows are kept in chunks of consecutive particles that are filled in parallel and keep
+//! their storage between stages. For quantities computed once per pair ([`PairSlots`]), each
+//! fluid–fluid entry whose partner has the lower index also knows where the pair's entry in the
+//! partner's row is.
 //!
 //! Solid-wall particles sit after the fluid ones (indices ≥ `fluid`). Wall–wall pairs are never
-//! formed, and fluid–wall pairs are stored after all fluid–fluid pairs, so the scheme runs each
-//! kind of pair through its own flux without a branch per pair.
+//! formed; a fluid particle's row lists its fluid neighbours first and its wall neighbours after,
+//! so the scheme runs each kind of pair through its own flux without a branch per pair.
 
 use crate::{Domain, Vector};
 use rayon::prelude::*;
 
-/// One interacting pair, i < j, with `rij = x_i − x_j` (minimum image) and `r = |rij|`.
-#[derive(Clone, Copy, Debug)]
-pub struct Pair<const D: usize> {
-    /// Lower particle index.
-    pub i: u32,
-    /// Higher particle index.
-    pub j: u32,
-    /// Separation x_i − x_j.
+/// One neighbour j of particle i, as i sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour<const D: usize> {
+    /// Separation x_i − x_j (minimum image).
     pub rij: Vector<D>,
-    /// Distance |rij|.
-    pub r: f64,
+    /// ∇_{x_i} W(x_i − x_j): points from i towards j.
+    pub grad: Vector<D>,
+    /// W_ij.
+    pub w: f64,
+    /// Index j.
+    pub j: u32,
+}
+
+/// Particles per chunk of rows: small enough that both threads get many chunks, large
+/// enough that a chunk's row offsets and entries are long contiguous runs.
+const CHUNK: usize = 256;
+
+/// The rows of `CHUNK` consecutive particles.
+#[derive(Debug, Default)]
+struct Rows<const D: usize> {
+    /// Row k of the chunk is `entries[start[k]..start[k + 1]]`.
+    start: Vec<u32>,
+    /// Its wall neighbours are `entries[wall[k]..start[k + 1]]`.
+    wall: Vec<u32>,
+    entries: Vec<Neighbour<D>>,
+    /// A row's wall neighbours while it is searched.
+    walls: Vec<Neighbour<D>>,
 }
 
 /// Particles sorted into cubic cells of edge ≥ the search radius.
@@ -183,130 +204,193 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// All pairs closer than the search radius, and each particle's view of them.
+/// Every particle's neighbours closer than the search radius, with kernel values.
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
-    /// Fluid–fluid pairs sorted by (i, j), then fluid–wall pairs sorted by (i, j).
-    pub pairs: Vec<Pair<D>>,
-    /// `first[i]..first[i + 1]`: fluid–fluid pairs whose lower member is i.
-    first: Vec<u32>,
-    /// `wall_first[i]..wall_first[i + 1]`: fluid–wall pairs of fluid particle i.
-    wall_first: Vec<u32>,
-    /// `second_start[i]..second_start[i + 1]` indexes `second` for pairs whose upper member is i.
-    second_start: Vec<u32>,
-    second: Vec<u32>,
-    /// Index of the first fluid–wall pair in `pairs`.
-    wall_start: usize,
+    rows: Vec<Rows<D>>,
+    /// Per chunk and entry (i → j) with j < i, both fluid: the index of the entry (j → i) in
+    /// the entries of j's chunk (unused elsewhere).
+    reverse: Vec<Vec<u32>>,
+    len: usize,
     grid: CellGrid<D>,
 }
 
-/// One neighbour of particle i as seen from i.
-#[derive(Clone, Copy, Debug)]
-pub struct Neighbour {
-    /// Neighbour index j.
-    pub j: usize,
-    /// Index of the pair in [`NeighbourList::pairs`].
-    pub pair: usize,
-    /// +1 when i is the pair's lower member (stored `rij` is x_i − x_j), −1 otherwise.
-    pub sign: f64,
+/// A value per fluid–fluid pair, stored at the pair's entry in the row of its lower-index
+/// particle, laid out like the neighbour rows so that it is filled in parallel by chunk.
+#[derive(Debug, Default)]
+pub struct PairSlots<T> {
+    chunks: Vec<Vec<T>>,
 }
 
 impl<const D: usize> NeighbourList<D> {
-    /// Finds every pair with distance < `radius` that has a fluid member; particles from index
-    /// `fluid` on are walls. Along periodic axes the domain must hold at least
+    /// Finds, for every particle, the neighbours at distance < `radius` (a wall particle lists
+    /// fluid neighbours only; particles from index `fluid` on are walls), with
+    /// `kernel(r)` = (W(r), (1/r) dW/dr). Along periodic axes the domain must hold at least
     /// [`MIN_PERIODIC_CELLS`] cells (checked when the case is loaded).
-    pub fn build(&mut self, x: &[Vector<D>], domain: &Domain<D>, radius: f64, fluid: usize) {
+    pub fn build(
+        &mut self,
+        x: &[Vector<D>],
+        domain: &Domain<D>,
+        radius: f64,
+        fluid: usize,
+        kernel: impl Fn(f64) -> (f64, f64) + Sync,
+    ) {
         let n = x.len();
+        self.len = n;
         self.grid.build(x, domain, radius);
         let grid = &self.grid;
         let r2 = radius * radius;
-        // Chunks keep the pair order fixed whatever the thread count.
-        const CHUNK: usize = 512;
-        let chunks: Vec<(Vec<Pair<D>>, Vec<Pair<D>>)> = (0..fluid.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|chunk| {
-                let (mut local, mut local_wall) = (Vec::new(), Vec::new());
-                let mut row = Vec::new();
-                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(fluid) {
-                    let xi = x[i];
-                    let cell = grid.cell_coords(&xi);
-                    row.clear();
-                    grid.for_each_adjacent(&cell, &domain.periodic, |c| {
-                        for &j in grid.particles_in(c) {
-                            if (j as usize) <= i {
-                                continue;
-                            }
-                            let rij = domain.minimum_image(xi - x[j as usize]);
-                            let d2 = rij.norm_squared();
-                            if d2 < r2 {
-                                row.push(Pair {
-                                    i: i as u32,
-                                    j,
-                                    rij,
-                                    r: d2.sqrt(),
-                                });
+        self.rows.resize_with(n.div_ceil(CHUNK), Rows::default);
+        self.rows.par_iter_mut().enumerate().for_each(|(c, rows)| {
+            let Rows {
+                start,
+                wall,
+                entries,
+                walls,
+            } = rows;
+            start.clear();
+            wall.clear();
+            entries.clear();
+            start.push(0);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let xi = x[i];
+                // A wall particle's row holds fluid neighbours only.
+                let last = if i < fluid { n } else { fluid };
+                walls.clear();
+                grid.for_each_adjacent(&grid.cell_coords(&xi), &domain.periodic, |cell| {
+                    for &j in grid.particles_in(cell) {
+                        let ju = j as usize;
+                        if ju == i || ju >= last {
+                            continue;
+                        }
+                        let rij = domain.minimum_image(xi - x[ju]);
+                        let d2 = rij.norm_squared();
+                        if d2 < r2 {
+                            let (w, dw) = kernel(d2.sqrt());
+                            let nb = Neighbour {
+                                rij,
+                                grad: rij * dw,
+                                w,
+                                j,
+                            };
+                            if ju < fluid {
+                                entries.push(nb);
+                            } else {
+                                walls.push(nb);
                             }
                         }
-                    });
-                    row.sort_unstable_by_key(|p| p.j);
-                    let split = row.partition_point(|p| (p.j as usize) < fluid);
-                    local.extend_from_slice(&row[..split]);
-                    local_wall.extend_from_slice(&row[split..]);
-                }
-                (local, local_wall)
-            })
-            .collect();
-        self.pairs.clear();
-        for (c, _) in &chunks {
-            self.pairs.extend_from_slice(c);
-        }
-        self.wall_start = self.pairs.len();
-        for (_, c) in &chunks {
-            self.pairs.extend_from_slice(c);
-        }
-        self.index(n);
+                    }
+                });
+                wall.push(entries.len() as u32);
+                entries.extend_from_slice(walls);
+                start.push(entries.len() as u32);
+            }
+        });
+        self.index_reverse(fluid);
     }
 
-    fn index(&mut self, n: usize) {
-        self.first.clear();
-        self.first.resize(n + 1, 0);
-        self.wall_first.clear();
-        self.wall_first.resize(n + 1, 0);
-        self.second_start.clear();
-        self.second_start.resize(n + 1, 0);
-        for p in &self.pairs[..self.wall_start] {
-            self.first[p.i as usize + 1] += 1;
+    /// Finds, for each fluid–fluid entry (i → j) with j < i, the entry (j → i) in j's row.
+    fn index_reverse(&mut self, fluid: usize) {
+        self.reverse.resize_with(self.rows.len(), Vec::new);
+        let rows = &self.rows;
+        self.reverse
+            .par_iter_mut()
+            .zip(rows.par_iter())
+            .enumerate()
+            .for_each(|(c, (reverse, chunk))| {
+                reverse.clear();
+                reverse.resize(chunk.entries.len(), u32::MAX);
+                for k in 0..chunk.start.len() - 1 {
+                    let i = c * CHUNK + k;
+                    if i >= fluid {
+                        break;
+                    }
+                    for e in chunk.start[k] as usize..chunk.wall[k] as usize {
+                        let j = chunk.entries[e].j as usize;
+                        if j < i {
+                            let (other, m) = (&rows[j / CHUNK], j % CHUNK);
+                            let from = other.start[m] as usize;
+                            let found = other.entries[from..other.wall[m] as usize]
+                                .iter()
+                                .position(|nb| nb.j as usize == i)
+                                .expect("a pair is in both rows");
+                            reverse[e] = (from + found) as u32;
+                        }
+                    }
+                }
+            });
+    }
+
+    /// Computes `value(i, nb)` once per fluid–fluid pair, from the row of its lower-index
+    /// particle i (entries with j > i), into `slots`.
+    pub fn fill_pairs<T: Copy + Default + Send + Sync>(
+        &self,
+        fluid: usize,
+        slots: &mut PairSlots<T>,
+        value: impl Fn(usize, &Neighbour<D>) -> T + Sync,
+    ) {
+        slots.chunks.resize_with(self.rows.len(), Vec::new);
+        slots
+            .chunks
+            .par_iter_mut()
+            .zip(self.rows.par_iter())
+            .enumerate()
+            .for_each(|(c, (out, chunk))| {
+                out.clear();
+                out.resize(chunk.entries.len(), T::default());
+                for k in 0..chunk.start.len() - 1 {
+                    let i = c * CHUNK + k;
+                    if i >= fluid {
+                        break;
+                    }
+                    for e in chunk.start[k] as usize..chunk.wall[k] as usize {
+                        let nb = &chunk.entries[e];
+                        if nb.j as usize > i {
+                            out[e] = value(i, nb);
+                        }
+                    }
+                }
+            });
+    }
+
+    /// Visits the fluid neighbours of fluid particle `i` with the value of their pair in
+    /// `slots` and whether `i` is the pair's lower-index member (the value was computed from
+    /// its row).
+    #[inline]
+    pub fn for_each_pair<T: Copy>(
+        &self,
+        i: usize,
+        slots: &PairSlots<T>,
+        mut f: impl FnMut(&Neighbour<D>, T, bool),
+    ) {
+        let (c, k) = (i / CHUNK, i % CHUNK);
+        let chunk = &self.rows[c];
+        let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
+        let (own, reverse) = (&slots.chunks[c], &self.reverse[c]);
+        for e in from..to {
+            let nb = &chunk.entries[e];
+            let j = nb.j as usize;
+            if j > i {
+                f(nb, own[e], true);
+            } else {
+                f(nb, slots.chunks[j / CHUNK][reverse[e] as usize], false);
+            }
         }
-        for p in &self.pairs[self.wall_start..] {
-            self.wall_first[p.i as usize + 1] += 1;
-        }
-        for p in &self.pairs {
-            self.second_start[p.j as usize + 1] += 1;
-        }
-        self.wall_first[0] = self.wall_start as u32;
-        for k in 0..n {
-            self.first[k + 1] += self.first[k];
-            self.wall_first[k + 1] += self.wall_first[k];
-            self.second_start[k + 1] += self.second_start[k];
-        }
-        self.second.clear();
-        self.second.resize(self.pairs.len(), 0);
-        let mut fill = self.second_start.clone();
-        for (k, p) in self.pairs.iter().enumerate() {
-            let slot = &mut fill[p.j as usize];
-            self.second[*slot as usize] = k as u32;
-            *slot += 1;
-        }
+    }
+
+    #[inline]
+    fn row(&self, i: usize) -> (&Rows<D>, usize) {
+        (&self.rows[i / CHUNK], i % CHUNK)
     }
 
     /// Number of particles indexed.
     pub fn len(&self) -> usize {
-        self.first.len().saturating_sub(1)
+        self.len
     }
 
     /// Whether no particle is indexed.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.len == 0
     }
 
     /// The cell order of the last build (for memory-locality reordering).
@@ -314,52 +398,35 @@ impl<const D: usize> NeighbourList<D> {
         &self.grid.order
     }
 
-    /// Fluid–fluid pairs are `pairs[..wall_start()]`, fluid–wall pairs the rest.
-    pub fn wall_start(&self) -> usize {
-        self.wall_start
+    /// All neighbours of `i`: fluid ones first, then walls.
+    #[inline]
+    pub fn neighbours(&self, i: usize) -> &[Neighbour<D>] {
+        let (r, k) = self.row(i);
+        &r.entries[r.start[k] as usize..r.start[k + 1] as usize]
     }
 
-    /// Visits every neighbour of `i` (fluid and wall) in a fixed order.
+    /// The fluid neighbours of `i`.
     #[inline]
-    pub fn for_each(&self, i: usize, mut f: impl FnMut(Neighbour)) {
-        // Two plain ranges (fluid, then wall partners) keep the hot loop free of chained iterators.
-        let mut lower = |from: u32, to: u32| {
-            for k in from as usize..to as usize {
-                f(Neighbour {
-                    j: self.pairs[k].j as usize,
-                    pair: k,
-                    sign: 1.0,
-                });
-            }
-        };
-        lower(self.first[i], self.first[i + 1]);
-        lower(self.wall_first[i], self.wall_first[i + 1]);
-        for &k in &self.second[self.second_start[i] as usize..self.second_start[i + 1] as usize] {
-            f(Neighbour {
-                j: self.pairs[k as usize].i as usize,
-                pair: k as usize,
-                sign: -1.0,
-            });
-        }
+    pub fn fluid_neighbours(&self, i: usize) -> &[Neighbour<D>] {
+        let (r, k) = self.row(i);
+        &r.entries[r.start[k] as usize..r.wall[k] as usize]
     }
 
-    /// Visits the wall neighbours of fluid particle `i`.
+    /// The wall neighbours of fluid particle `i` (none for a wall particle).
     #[inline]
-    pub fn for_each_wall(&self, i: usize, mut f: impl FnMut(Neighbour)) {
-        for k in self.wall_first[i] as usize..self.wall_first[i + 1] as usize {
-            f(Neighbour {
-                j: self.pairs[k].j as usize,
-                pair: k,
-                sign: 1.0,
-            });
-        }
+    pub fn wall_neighbours(&self, i: usize) -> &[Neighbour<D>] {
+        let (r, k) = self.row(i);
+        &r.entries[r.wall[k] as usize..r.start[k + 1] as usize]
     }
 
     /// Number of neighbours of `i`.
     pub fn count(&self, i: usize) -> usize {
-        (self.first[i + 1] - self.first[i] + self.wall_first[i + 1] - self.wall_first[i]
-            + self.second_start[i + 1]
-            - self.second_start[i]) as usize
+        self.neighbours(i).len()
+    }
+
+    /// Number of interacting pairs (each appears in two rows).
+    pub fn pair_count(&self) -> usize {
+        self.rows.iter().map(|r| r.entries.len()).sum::<usize>() / 2
     }
 }
 
@@ -368,24 +435,31 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// Pairs with a fluid member (index < `fluid`): fluid–fluid first, then fluid–wall.
+    /// A stand-in kernel: W = 1 − r, (1/r) dW/dr = −1/r.
+    fn kernel(r: f64) -> (f64, f64) {
+        (1.0 - r, -1.0 / r)
+    }
+
+    /// The neighbours of each particle by brute force: every j ≠ i closer than `radius`, but
+    /// no wall–wall pairs (particles from `fluid` on are walls); fluid neighbours first.
     fn brute_force<const D: usize>(
         x: &[Vector<D>],
         domain: &Domain<D>,
         radius: f64,
         fluid: usize,
-    ) -> Vec<(u32, u32)> {
-        let mut out = Vec::new();
-        for walls in [false, true] {
-            for i in 0..fluid {
-                for j in i + 1..x.len() {
-                    if (j >= fluid) == walls && domain.minimum_image(x[i] - x[j]).norm() < radius {
-                        out.push((i as u32, j as u32));
-                    }
-                }
-            }
-        }
-        out
+    ) -> Vec<Vec<u32>> {
+        (0..x.len())
+            .map(|i| {
+                let near = |j: usize| {
+                    j != i
+                        && (i < fluid || j < fluid)
+                        && domain.minimum_image(x[i] - x[j]).norm() < radius
+                };
+                let mut row: Vec<u32> = (0..fluid).filter(|&j| near(j)).map(|j| j as u32).collect();
+                row.extend((fluid..x.len()).filter(|&j| near(j)).map(|j| j as u32));
+                row
+            })
+            .collect()
     }
 
     fn check<const D: usize>(coords: Vec<f64>, periodic: [bool; D], radius: f64) {
@@ -409,52 +483,65 @@ mod tests {
             .map(Vector::<D>::from_column_slice)
             .collect();
         let mut list = NeighbourList::<D>::default();
-        list.build(&x, &domain, radius, fluid);
-        let found: Vec<(u32, u32)> = list.pairs.iter().map(|p| (p.i, p.j)).collect();
-        assert_eq!(found, brute_force(&x, &domain, radius, fluid));
-        assert!(
-            list.pairs[..list.wall_start()]
-                .iter()
-                .all(|p| (p.j as usize) < fluid)
-        );
-        assert!(
-            list.pairs[list.wall_start()..]
-                .iter()
-                .all(|p| (p.j as usize) >= fluid)
-        );
-        for p in &list.pairs {
-            let d = domain.minimum_image(x[p.i as usize] - x[p.j as usize]);
-            assert!((p.rij - d).norm() < 1e-14);
+        list.build(&x, &domain, radius, fluid, kernel);
+        let expected = brute_force(&x, &domain, radius, fluid);
+        assert_eq!(list.len(), x.len());
+        let mut total = 0;
+        for (i, want) in expected.iter().enumerate() {
+            // Fluid neighbours, then walls, each set complete (the order within is the
+            // search's, fixed but not sorted).
+            let mut fluid_part: Vec<u32> = list.fluid_neighbours(i).iter().map(|nb| nb.j).collect();
+            let mut wall_part: Vec<u32> = list.wall_neighbours(i).iter().map(|nb| nb.j).collect();
+            assert!(fluid_part.iter().all(|&j| (j as usize) < fluid));
+            assert!(wall_part.iter().all(|&j| (j as usize) >= fluid));
+            fluid_part.sort_unstable();
+            wall_part.sort_unstable();
+            fluid_part.extend(wall_part);
+            assert_eq!(&fluid_part, want, "row {i}");
+            assert_eq!(list.count(i), want.len());
+            total += want.len();
+            for nb in list.neighbours(i) {
+                let j = nb.j as usize;
+                let d = domain.minimum_image(x[i] - x[j]);
+                assert!((nb.rij - d).norm() < 1e-14);
+                let (w, dw) = kernel(d.norm());
+                assert_eq!((nb.w, nb.grad), (w, nb.rij * dw));
+                // The same pair from j's row: exactly the negated separation and gradient.
+                let back = list.neighbours(j).iter().find(|b| b.j as usize == i).unwrap();
+                assert_eq!((back.rij, back.grad, back.w), (-nb.rij, -nb.grad, nb.w));
+            }
         }
-        // Each particle sees each neighbour exactly once, with the right sign.
-        let mut seen = 0;
-        for i in 0..x.len() {
-            list.for_each(i, |nb| {
-                let p = list.pairs[nb.pair];
-                assert!(
-                    (nb.sign > 0.0 && p.i as usize == i) || (nb.sign < 0.0 && p.j as usize == i)
-                );
+        assert_eq!(list.pair_count() * 2, total);
+        // A value per pair is computed at its lower member and found from both rows.
+        let mut slots = PairSlots::default();
+        list.fill_pairs(fluid, &mut slots, |i, nb| (i as u32, nb.j));
+        for i in 0..fluid {
+            let mut seen = 0;
+            list.for_each_pair(i, &slots, |nb, pair, lower| {
+                let i = i as u32;
+                assert_eq!(lower, nb.j > i);
+                assert_eq!(pair, if lower { (i, nb.j) } else { (nb.j, i) });
                 seen += 1;
             });
+            assert_eq!(seen, list.fluid_neighbours(i).len());
         }
-        assert_eq!(seen, 2 * list.pairs.len());
     }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
         #[test]
-        fn matches_brute_force_2d(coords in prop::collection::vec(0.0f64..1.0, 2..600), px: bool, py: bool, radius in 0.05f64..0.3) {
+        fn matches_brute_force_2d(coords in prop::collection::vec(0.0f64..1.0, 2..1200), px: bool, py: bool, radius in 0.05f64..0.3) {
             let coords = coords[..coords.len() / 2 * 2].to_vec();
             check::<2>(coords, [px, py], radius);
         }
         #[test]
-        fn matches_brute_force_with_walls(coords in prop::collection::vec(0.0f64..1.0, 2..600), walls in 0usize..150, px: bool, radius in 0.05f64..0.3) {
+        fn matches_brute_force_with_walls(coords in prop::collection::vec(0.0f64..1.0, 2..1200), walls in 0usize..300, px: bool, radius in 0.05f64..0.3) {
             let coords = coords[..coords.len() / 2 * 2].to_vec();
             let fluid = (coords.len() / 2).saturating_sub(walls);
             check_with_walls::<2>(coords, [px, false], radius, fluid);
         }
         #[test]
-        fn matches_brute_force_3d(coords in prop::collection::vec(0.0f64..1.0, 3..900), px: bool, py: bool, pz: bool, radius in 0.08f64..0.4) {
+        fn matches_brute_force_3d(coords in prop::collection::vec(0.0f64..1.0, 3..1500), px: bool, py: bool, pz: bool, radius in 0.08f64..0.4) {
             let coords = coords[..coords.len() / 3 * 3].to_vec();
             check::<3>(coords, [px, py, pz], radius);
         }

@@ -50,6 +50,8 @@ pub struct Tait {
     rho0: f64,
     c0: f64,
     gamma: Exponent,
+    /// γ − 1, the exponent of the enthalpy (evaluated per particle and stage by γ-SPH-ALE).
+    gamma_minus_one: Exponent,
     background: f64,
     b: f64,
 }
@@ -62,6 +64,7 @@ impl Tait {
             rho0,
             c0,
             gamma: Exponent::new(gamma),
+            gamma_minus_one: Exponent::new(gamma - 1.0),
             background,
             b: rho0 * c0 * c0 / gamma,
         }
@@ -90,7 +93,7 @@ impl EquationOfState for Tait {
     }
     fn enthalpy(&self, rho: f64) -> f64 {
         let g = self.gamma.value;
-        self.c0 * self.c0 / (g - 1.0) * ((rho / self.rho0).powf(g - 1.0) - 1.0)
+        self.c0 * self.c0 / (g - 1.0) * (self.gamma_minus_one.pow(rho / self.rho0) - 1.0)
     }
     fn energy(&self, rho: f64) -> f64 {
         let g = self.gamma.value;

@@ -14,7 +14,7 @@
 
 use crate::Vector;
 use crate::particles::neighbours::NeighbourList;
-use crate::scheme::fields::{Fields, PairKernel};
+use crate::scheme::fields::Fields;
 use rayon::prelude::*;
 
 /// The laminar viscous term of J. P. Morris, P. J. Fox, Y. Zhu (1997), "Modeling low Reynolds
@@ -35,20 +35,19 @@ impl Viscosity {
         omega: &[f64],
         f: &Fields<D>,
         nl: &NeighbourList<D>,
-        kern: &PairKernel<D>,
         momentum: &mut [Vector<D>],
     ) {
         let eta2 = 0.01 * h * h;
         momentum.par_iter_mut().enumerate().for_each(|(i, dq)| {
             let mut sum = Vector::<D>::zeros();
-            nl.for_each(i, |nb| {
-                let pair = &nl.pairs[nb.pair];
-                // rij·grad is the same from either end (both flip with the sign).
-                let r_dot_grad = pair.rij.dot(&kern.grad[nb.pair]);
-                let mu = self.nu * (f.rho[i] + f.rho[nb.j]);
-                sum += (f.v[i] - f.v[nb.j])
-                    * (omega[nb.j] * mu * r_dot_grad / (pair.r * pair.r + eta2));
-            });
+            for nb in nl.neighbours(i) {
+                let j = nb.j as usize;
+                // rij·∇W_ij is the same from either end (both flip).
+                let r_dot_grad = nb.rij.dot(&nb.grad);
+                let mu = self.nu * (f.rho[i] + f.rho[j]);
+                sum += (f.v[i] - f.v[j])
+                    * (omega[j] * mu * r_dot_grad / (nb.rij.norm_squared() + eta2));
+            }
             *dq += sum * omega[i];
         });
     }

@@ -21,6 +21,9 @@ pub struct Fields<const D: usize> {
     pub lambda: Vec<f64>,
     /// Unit eigenvector of sym E_i for λ_min: the free-surface normal (up to sign).
     pub normal: Vec<Vector<D>>,
+    /// The kernel sum Σ_j ω_j W_ij with i itself (≈ 1 in the bulk, whatever its strain;
+    /// ≈ 0.8 on a free surface): tells a cut-off neighbourhood from a stretched one.
+    pub shepard: Vec<f64>,
     /// Σ_w W_iw n_w over the wall neighbours of fluid particle i (zero away from walls; empty
     /// when the case has no walls).
     pub wall_normal: Vec<Vector<D>>,
@@ -30,6 +33,9 @@ pub struct Fields<const D: usize> {
     pub grad_rho: Vec<Vector<D>>,
     /// Renormalised velocity gradient, `grad_v[i][(a, b)]` = ∂v_a/∂x_b (likewise).
     pub grad_v: Vec<Matrix<D>>,
+    /// Renormalised velocity divergence D^R·v = tr(grad v), for every flux (the Lagrangian
+    /// part of the volume equation, docs/theory.md (1.7)).
+    pub div_v: Vec<f64>,
     /// The step size of the stage being evaluated (known before the fluxes, docs/theory.md §1.6).
     pub dt: f64,
 }
@@ -44,18 +50,11 @@ impl<const D: usize> Fields<D> {
         self.c.resize(n, 0.0);
         self.lambda.resize(n, 1.0);
         self.normal.resize(n, Vector::<D>::zeros());
+        self.shepard.resize(n, 1.0);
         self.b.resize(n, Matrix::<D>::identity());
+        self.div_v.resize(n, 0.0);
         let g = if with_gradients { n } else { 0 };
         self.grad_rho.resize(g, Vector::<D>::zeros());
         self.grad_v.resize(g, Matrix::<D>::zeros());
     }
-}
-
-/// Kernel values of every neighbour pair (indexed like `NeighbourList::pairs`).
-#[derive(Clone, Debug, Default)]
-pub struct PairKernel<const D: usize> {
-    /// W_ij.
-    pub w: Vec<f64>,
-    /// ∇W_ij = ∇_{x_i} W(x_i − x_j), pointing from i towards j.
-    pub grad: Vec<Vector<D>>,
 }

@@ -1,8 +1,11 @@
 //! The SPH-ALE right-hand side (docs/theory.md §1.4–1.6, fluxes §4–5): one generic pass structure,
 //! monomorphised once per run over kernel, equation of state, flux and pair gradient.
 //!
-//! Stage flow: neighbours → kernel values → EOS → E_i, B_i → v0 → slopes → pair fluxes
-//! (computed once per pair) → per-particle gather of the rates.
+//! Stage flow: neighbours with kernel values → EOS → wall states → E_i, B_i and the slopes in
+//! one pass → v0 → the pair fluxes, summed into each particle's rates as they are computed.
+//! With an antisymmetric pair gradient a pair's flux is computed once, from its lower-index
+//! particle, and the other member takes its negative, so mass and momentum are conserved to
+//! round-off; otherwise each particle computes the fluxes of its own row.
 
 pub mod fields;
 
@@ -11,10 +14,10 @@ use crate::boundary::walls::{Walls, wall_gradient};
 use crate::flux::{NumericalFlux, PairFlux};
 use crate::operators::kernel::{Kernel, SmoothingKernel};
 use crate::operators::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
-use crate::particles::neighbours::NeighbourList;
+use crate::particles::neighbours::{NeighbourList, PairSlots};
 use crate::physics::eos::EquationOfState;
 use crate::physics::viscosity::Viscosity;
-use crate::scheme::fields::{Fields, PairKernel};
+use crate::scheme::fields::Fields;
 use crate::time::integrators::{Rates, State};
 use crate::transport::{TransportInput, TransportVelocity};
 use crate::{Domain, Matrix, Vector};
@@ -35,21 +38,20 @@ pub struct StageInfo {
     pub w_max: f64,
 }
 
-/// Scratch storage kept from stage to stage, so that its arrays keep their capacity. A stage is
-/// not allocation-free: the neighbour search collects its pairs in per-chunk vectors, and the
-/// walls collect their extrapolated states (and, with mirror walls, their ghosts) anew.
+/// Scratch storage kept from stage to stage, so that its arrays keep their capacity: once the
+/// first stages have sized them, a stage of dummy-wall cases allocates only the walls'
+/// extrapolated states; mirror walls also collect their ghosts anew.
 #[derive(Debug, Default)]
 pub struct Workspace<const D: usize> {
-    /// Pairs of the last evaluated stage.
+    /// Neighbours (with kernel values) of the last evaluated stage.
     pub neighbours: NeighbourList<D>,
-    /// Kernel values of those pairs.
-    pub kernel: PairKernel<D>,
     /// Derived per-particle fields of the last stage.
     pub fields: Fields<D>,
-    /// Exchange 2ω_iω_j G·A_ij (and the ALE volume term) subtracted from the pair's lower member.
-    exchange: Vec<(PairFlux<D>, f64)>,
-    /// The same for the upper member, only for non-antisymmetric pair gradients.
-    exchange_upper: Vec<(PairFlux<D>, f64)>,
+    /// The weights ω of the last stage (for the wall loads, recomputed on demand).
+    omega: Vec<f64>,
+    /// With an antisymmetric pair gradient: each fluid–fluid pair's exchange, computed once
+    /// from its lower-index particle (the other member takes its negative).
+    exchange: PairSlots<(PairFlux<D>, f64)>,
     /// With mirror walls: this stage's walls (dummies and ghosts) and the state with the
     /// ghosts appended (crate::boundary::mirror).
     walls: Walls<D>,
@@ -158,22 +160,23 @@ where
         } else {
             (&ws.walls, &ws.extended.x[..])
         };
-        let pairs = &ws.neighbours.pairs;
-        if ws.exchange.len() != pairs.len() {
+        let (nl, f) = (&ws.neighbours, &ws.fields);
+        if nl.len() != ws.omega.len() || nl.len() > x.len() {
             return Vec::new();
         }
-        let split = ws.neighbours.wall_start();
-        pairs[split..]
-            .iter()
-            .zip(&ws.exchange[split..])
-            .map(|(p, (flux, _))| {
-                let w = p.j as usize;
-                WallLoad {
-                    at: x[w] + p.rij * 0.5,
-                    normal: walls.normal[w - walls.first],
-                    // The fluid particle (the lower member) loses this momentum to the wall.
-                    force: flux.momentum,
-                }
+        let fluid = walls.fluid(nl.len());
+        (0..fluid)
+            .flat_map(|i| {
+                nl.wall_neighbours(i).iter().map(move |nb| {
+                    let w = nb.j as usize;
+                    let (flux, _) = self.wall_exchange(&ws.omega, walls, f, i, w, &nb.grad);
+                    WallLoad {
+                        at: x[w] + nb.rij * 0.5,
+                        normal: walls.normal[w - walls.first],
+                        // The fluid particle loses this momentum to the wall.
+                        force: flux.momentum,
+                    }
+                })
             })
             .collect()
     }
@@ -192,37 +195,34 @@ where
     ) -> (StageInfo, f64) {
         let n = state.len();
         let fluid = walls.fluid(n);
+        let kernel = &self.kernel;
         ws.neighbours
-            .build(&state.x, domain, self.kernel.support(), fluid);
-        self.kernel_values(ws);
+            .build(&state.x, domain, kernel.support(), fluid, |r| {
+                (kernel.value(r), kernel.gradient_over_r(r))
+            });
+        ws.omega.clone_from(&state.omega);
         ws.fields.resize(n, F::NEEDS_GRADIENTS);
         self.equation_of_state(state, &mut ws.fields);
-        walls.extrapolate(
-            &self.eos,
-            &ws.neighbours,
-            &ws.kernel,
-            self.body.gravity,
-            &mut ws.fields,
-        );
+        walls.extrapolate(&self.eos, &ws.neighbours, self.body.gravity, &mut ws.fields);
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
-        let c_geom = self.renormalisation(state, ws);
-        walls.mirror_renormalisation(&mut ws.fields);
+        let c_geom = self.gradients(state, ws, 0..n, false);
+        if walls.has_ghosts() {
+            // A ghost takes its source's B mirrored, and its slopes with that B.
+            walls.mirror_renormalisation(&mut ws.fields);
+            self.gradients(state, ws, walls.ghost_start()..n, true);
+        }
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
             &TransportInput {
                 fields: &ws.fields,
                 omega: &state.omega,
                 neighbours: &ws.neighbours,
-                kernel: &ws.kernel,
             },
             &mut v0,
         );
         // Walls stay where they are.
         v0[fluid..].fill(Vector::<D>::zeros());
         ws.fields.v0 = v0;
-        if F::NEEDS_GRADIENTS {
-            Self::slopes(state, ws);
-        }
         let f = &ws.fields;
         let (c_max, w_max) = (0..n)
             .into_par_iter()
@@ -238,33 +238,23 @@ where
         ws.fields.dt = dt;
         self.flux
             .prepare(&self.eos, &ws.fields, &state.x, self.body.gravity, scratch);
-        self.pair_fluxes(state, walls, ws, scratch);
-        info.dt_rho = self.gather(state, ws, rates, fluid);
+        if A::ANTISYMMETRIC {
+            let (f, omega) = (&ws.fields, &state.omega);
+            ws.neighbours.fill_pairs(fluid, &mut ws.exchange, |i, nb| {
+                self.exchange(omega, f, scratch, i, nb.j as usize, &nb.rij, &nb.grad)
+            });
+        }
+        info.dt_rho = self.rates(state, walls, ws, scratch, rates, fluid);
         if let Some(viscosity) = &self.body.viscosity {
             viscosity.add(
                 self.kernel.h(),
                 &state.omega,
                 &ws.fields,
                 &ws.neighbours,
-                &ws.kernel,
                 &mut rates.momentum[..fluid],
             );
         }
         (info, dt)
-    }
-
-    fn kernel_values(&self, ws: &mut Workspace<D>) {
-        let pairs = &ws.neighbours.pairs;
-        ws.kernel.w.clear();
-        ws.kernel
-            .w
-            .par_extend(pairs.par_iter().map(|p| self.kernel.value(p.r)));
-        ws.kernel.grad.clear();
-        ws.kernel.grad.par_extend(
-            pairs
-                .par_iter()
-                .map(|p| p.rij * self.kernel.gradient_over_r(p.r)),
-        );
     }
 
     fn equation_of_state(&self, state: &State<D>, f: &mut Fields<D>) {
@@ -280,32 +270,63 @@ where
             });
     }
 
-    /// E_i = Σ_j ω_j ∇W_ij ⊗ (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹
-    /// (docs/theory.md (2.4), (2.6));
-    /// returns C = h max_i Σ_j ω_j |∇W_ij|.
-    fn renormalisation(&self, state: &State<D>, ws: &mut Workspace<D>) -> f64 {
-        let (nl, kern) = (&ws.neighbours, &ws.kernel);
-        let clamp = self.lambda_clamp;
-        let h = self.kernel.h();
-        ws.fields
-            .lambda
+    /// For the particles in `range`, in one pass over their rows: E_i = Σ_j ω_j ∇W_ij ⊗
+    /// (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (docs/theory.md (2.4), (2.6)); the
+    /// renormalised gradients D^R ρ and D^R v (docs/theory.md (2.5), §4.2; only for fluxes that
+    /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included). Returns
+    /// C = h max_i Σ_j ω_j |∇W_ij| over `range`.
+    /// With `b_given` B, λ and the normal are kept as they are (a ghost's, set from its source)
+    /// and only the slopes and the divergence are computed with that B.
+    fn gradients(
+        &self,
+        state: &State<D>,
+        ws: &mut Workspace<D>,
+        range: std::ops::Range<usize>,
+        b_given: bool,
+    ) -> f64 {
+        let nl = &ws.neighbours;
+        let f = &mut ws.fields;
+        let (clamp, h, omega) = (self.lambda_clamp, self.kernel.h(), &state.omega);
+        let w_self = self.kernel.value(0.0);
+        let (rho, v) = (&f.rho, &f.v);
+        let grads = F::NEEDS_GRADIENTS;
+        let (start, end) = (range.start, range.end);
+        // Without gradients the slope arrays are empty: zip them as empty slices.
+        let (gr, gv): (&mut [Vector<D>], &mut [Matrix<D>]) = if grads {
+            (&mut f.grad_rho[start..end], &mut f.grad_v[start..end])
+        } else {
+            (&mut [], &mut [])
+        };
+        let slopes = gr.par_iter_mut().zip(gv.par_iter_mut());
+        let per_particle = f.lambda[start..end]
             .par_iter_mut()
-            .zip(
-                ws.fields
-                    .b
-                    .par_iter_mut()
-                    .zip(ws.fields.normal.par_iter_mut()),
-            )
-            .enumerate()
-            .map(|(i, (lambda, (b, normal)))| {
-                let mut e = Matrix::<D>::zeros();
-                let mut c = 0.0;
-                nl.for_each(i, |nb| {
-                    // (sign ∇W)(−sign r_ij)ᵀ: the signs cancel.
-                    let p = &nl.pairs[nb.pair];
-                    e -= kern.grad[nb.pair] * p.rij.transpose() * state.omega[nb.j];
-                    c += state.omega[nb.j] * kern.grad[nb.pair].norm();
-                });
+            .zip(f.normal[start..end].par_iter_mut())
+            .zip(f.b[start..end].par_iter_mut().zip(f.div_v[start..end].par_iter_mut()))
+            .zip(f.shepard[start..end].par_iter_mut())
+            .enumerate();
+        let one = |i: usize,
+                   (lambda, normal): (&mut f64, &mut Vector<D>),
+                   (b, div): (&mut Matrix<D>, &mut f64),
+                   shepard: &mut f64|
+         -> (f64, Vector<D>, Matrix<D>) {
+            let mut e = Matrix::<D>::zeros();
+            let mut c = 0.0;
+            let mut sum = omega[i] * w_self;
+            let mut sr = Vector::<D>::zeros();
+            let mut sv = Matrix::<D>::zeros();
+            for nb in nl.neighbours(i) {
+                let j = nb.j as usize;
+                let g = nb.grad * omega[j];
+                // ∇W ⊗ (x_j − x_i) = −∇W ⊗ r_ij.
+                e -= g * nb.rij.transpose();
+                c += omega[j] * nb.grad.norm();
+                sum += omega[j] * nb.w;
+                if grads {
+                    sr += g * (rho[j] - rho[i]);
+                }
+                sv += (v[j] - v[i]) * g.transpose();
+            }
+            if !b_given {
                 let (values, vectors) = symmetric_eigen(&((e + e.transpose()) * 0.5));
                 *lambda = values[0];
                 *normal = vectors.column(0).into_owned();
@@ -314,41 +335,36 @@ where
                 } else {
                     Matrix::<D>::identity()
                 };
-                h * c
-            })
-            .reduce(|| 0.0, f64::max)
+            }
+            let grad_v = sv * b.transpose();
+            *div = grad_v.trace();
+            *shepard = sum;
+            (h * c, *b * sr, grad_v)
+        };
+        if grads {
+            per_particle
+                .zip(slopes)
+                .map(|((k, ((ln, bd), shepard)), (gr, gv))| {
+                    let (c, r, v) = one(start + k, ln, bd, shepard);
+                    (*gr, *gv) = (r, v);
+                    c
+                })
+                .reduce(|| 0.0, f64::max)
+        } else {
+            per_particle
+                .map(|(k, ((ln, bd), shepard))| one(start + k, ln, bd, shepard).0)
+                .reduce(|| 0.0, f64::max)
+        }
     }
 
-    /// Renormalised gradients D^R ρ and D^R v for MUSCL (docs/theory.md (2.5), §4.2).
-    fn slopes(state: &State<D>, ws: &mut Workspace<D>) {
-        let (nl, kern) = (&ws.neighbours, &ws.kernel);
-        let f = &mut ws.fields;
-        let (rho, v, b) = (&f.rho, &f.v, &f.b);
-        f.grad_rho
-            .par_iter_mut()
-            .zip(f.grad_v.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (gr, gv))| {
-                let mut sr = Vector::<D>::zeros();
-                let mut sv = Matrix::<D>::zeros();
-                nl.for_each(i, |nb| {
-                    let g = kern.grad[nb.pair] * (nb.sign * state.omega[nb.j]);
-                    sr += g * (rho[nb.j] - rho[i]);
-                    sv += (v[nb.j] - v[i]) * g.transpose();
-                });
-                *gr = b[i] * sr;
-                *gv = sv * b[i].transpose();
-            });
-    }
-
-    /// The exchange of one pair as seen by `i` (with `j` its partner, `rij` = x_i − x_j,
+    /// The exchange of particle `i` with its fluid neighbour `j` (`rij` = x_i − x_j,
     /// `grad` = ∇W_ij): 2ω_iω_j G·A_ij and ω_iω_j ((v0−v)_i + (v0−v)_j)·A_ij
-    /// (docs/theory.md (1.5)–(1.7)).
-    #[inline]
+    /// (docs/theory.md (1.5)–(1.7)); both change sign when i and j swap.
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn exchange(
         &self,
-        state: &State<D>,
+        omega: &[f64],
         f: &Fields<D>,
         scratch: &F::Scratch,
         i: usize,
@@ -358,7 +374,7 @@ where
     ) -> (PairFlux<D>, f64) {
         let a = A::a_ij(&f.b[i], &f.b[j], grad);
         let flux = self.flux.pair_flux(&self.eos, f, scratch, i, j, rij, &a);
-        let ww = state.omega[i] * state.omega[j];
+        let ww = omega[i] * omega[j];
         let ale = (f.v0[i] - f.v[i] + f.v0[j] - f.v[j]).dot(&a) * ww;
         (
             PairFlux {
@@ -379,7 +395,7 @@ where
     #[inline]
     fn wall_exchange(
         &self,
-        state: &State<D>,
+        omega: &[f64],
         walls: &Walls<D>,
         f: &Fields<D>,
         i: usize,
@@ -387,7 +403,7 @@ where
         grad: &Vector<D>,
     ) -> (PairFlux<D>, f64) {
         let a = wall_gradient(walls, &f.b, i, w, grad);
-        let ww = state.omega[i] * state.omega[w];
+        let ww = omega[i] * omega[w];
         let ale = (f.v0[i] - f.v[i] + walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
         let p = walls.pressure(f, i, w);
         (
@@ -399,63 +415,16 @@ where
         )
     }
 
-    fn pair_fluxes(
+    /// The rates of the `fluid` first particles from the exchanges of their rows (read from
+    /// `Workspace::exchange` for an antisymmetric pair gradient, computed here otherwise), the
+    /// Lagrangian part of the volume equation (docs/theory.md (1.7)) and the body forces;
+    /// returns the positivity limit Δt_ρ. The walls' rates are zero.
+    fn rates(
         &self,
         state: &State<D>,
         walls: &Walls<D>,
-        ws: &mut Workspace<D>,
-        scratch: &F::Scratch,
-    ) {
-        let (pairs, grad, f) = (&ws.neighbours.pairs, &ws.kernel.grad, &ws.fields);
-        let split = ws.neighbours.wall_start();
-        let (fluid_pairs, wall_pairs) = pairs.split_at(split);
-        let (fluid_grad, wall_grad) = grad.split_at(split);
-        ws.exchange.clear();
-        ws.exchange.par_extend(
-            fluid_pairs
-                .par_iter()
-                .zip(fluid_grad.par_iter())
-                .map(|(p, g)| {
-                    self.exchange(state, f, scratch, p.i as usize, p.j as usize, &p.rij, g)
-                }),
-        );
-        ws.exchange.par_extend(
-            wall_pairs
-                .par_iter()
-                .zip(wall_grad.par_iter())
-                .map(|(p, g)| self.wall_exchange(state, walls, f, p.i as usize, p.j as usize, g)),
-        );
-        ws.exchange_upper.clear();
-        // A fluid particle is the upper member of fluid–fluid pairs only.
-        if !A::ANTISYMMETRIC {
-            ws.exchange_upper
-                .par_extend(
-                    fluid_pairs
-                        .par_iter()
-                        .zip(fluid_grad.par_iter())
-                        .map(|(p, g)| {
-                            self.exchange(
-                                state,
-                                f,
-                                scratch,
-                                p.j as usize,
-                                p.i as usize,
-                                &-p.rij,
-                                &-g,
-                            )
-                        }),
-                );
-        }
-    }
-
-    /// Sums the pair exchanges into the rates of each particle, adds the Lagrangian part of
-    /// the volume equation (docs/theory.md (1.7)) and the body forces; returns the positivity
-    /// limit Δt_ρ.
-    /// Only the `fluid` first particles evolve: the walls' rates are zero.
-    fn gather(
-        &self,
-        state: &State<D>,
         ws: &Workspace<D>,
+        scratch: &F::Scratch,
         rates: &mut Rates<D>,
         fluid: usize,
     ) -> f64 {
@@ -463,8 +432,7 @@ where
         rates.mass[fluid..].fill(0.0);
         rates.omega[fluid..].fill(0.0);
         rates.momentum[fluid..].fill(Vector::<D>::zeros());
-        let (nl, kern, f) = (&ws.neighbours, &ws.kernel, &ws.fields);
-        let (lower, upper) = (&ws.exchange, &ws.exchange_upper);
+        let (nl, f, omega) = (&ws.neighbours, &ws.fields, &state.omega);
         let gravity = self.body.gravity;
         rates
             .x
@@ -481,35 +449,32 @@ where
                 let mut outflow = 0.0;
                 let mut q = Vector::<D>::zeros();
                 let mut ale = 0.0;
-                let mut div = 0.0;
-                nl.for_each(i, |nb| {
-                    let (flux, vol) = if nb.sign > 0.0 {
-                        lower[nb.pair]
-                    } else if A::ANTISYMMETRIC {
-                        let (fl, vol) = lower[nb.pair];
-                        (
-                            PairFlux {
-                                mass: -fl.mass,
-                                momentum: -fl.momentum,
-                            },
-                            -vol,
-                        )
-                    } else {
-                        upper[nb.pair]
-                    };
+                let mut add = |(flux, vol): (PairFlux<D>, f64)| {
                     m -= flux.mass;
                     outflow += flux.mass.max(0.0);
                     q -= flux.momentum;
                     ale += vol;
-                    let g = f.b[i] * kern.grad[nb.pair] * nb.sign;
-                    div += state.omega[nb.j] * (f.v[nb.j] - f.v[i]).dot(&g);
-                });
+                };
+                if A::ANTISYMMETRIC {
+                    nl.for_each_pair(i, &ws.exchange, |_, (flux, vol), lower| {
+                        add(if lower { (flux, vol) } else { (-flux, -vol) })
+                    });
+                } else {
+                    for nb in nl.fluid_neighbours(i) {
+                        add(self.exchange(omega, f, scratch, i, nb.j as usize, &nb.rij, &nb.grad));
+                    }
+                }
+                for nb in nl.wall_neighbours(i) {
+                    let (flux, vol) = self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad);
+                    q -= flux.momentum;
+                    ale += vol;
+                }
                 *dm = m;
                 *dq = q;
                 if let Some(g) = gravity {
                     *dq += g * state.mass[i];
                 }
-                *dw = state.omega[i] * div + ale;
+                *dw = omega[i] * f.div_v[i] + ale;
                 if outflow > 0.0 {
                     state.mass[i] / outflow
                 } else {

@@ -180,6 +180,8 @@ pub struct Simulation<const D: usize> {
     last_dt: f64,
     dt_rho: f64,
     wall_bounces: u64,
+    evaluations: u64,
+    pair_evaluations: u64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -214,6 +216,8 @@ impl<const D: usize> Simulation<D> {
             last_dt: 0.0,
             dt_rho: f64::INFINITY,
             wall_bounces: 0,
+            evaluations: 0,
+            pair_evaluations: 0,
         })
     }
 
@@ -245,6 +249,17 @@ impl<const D: usize> Simulation<D> {
     /// put back (Walls::contain): zero while the wall pressure alone holds the fluid.
     pub fn wall_bounces(&self) -> u64 {
         self.wall_bounces
+    }
+
+    /// Right-hand-side evaluations so far (one per stage of each step).
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Neighbour pairs visited so far, summed over the evaluations: the work of the pair
+    /// loops, for throughput figures (pair interactions per second).
+    pub fn pair_evaluations(&self) -> u64 {
+        self.pair_evaluations
     }
 
     /// The transport-velocity model's name.
@@ -323,6 +338,8 @@ impl<const D: usize> Simulation<D> {
                 dt
             },
         );
+        let mut evaluations = 1;
+        let mut pairs = engine.workspace().neighbours.pair_count() as u64;
         self.integrator.step(
             &mut self.u,
             &mut self.scratch,
@@ -331,8 +348,12 @@ impl<const D: usize> Simulation<D> {
             dt,
             |s, r| {
                 engine.evaluate(s, domain, transport, r, &mut |_| dt);
+                evaluations += 1;
+                pairs += engine.workspace().neighbours.pair_count() as u64;
             },
         );
+        self.evaluations += evaluations;
+        self.pair_evaluations += pairs;
         let bounced = self.engine.contain(&mut self.u);
         if let Some(bad) = self.first_invalid() {
             return Err(self.instability(bad, dt));

@@ -5,7 +5,7 @@
 
 use crate::Vector;
 use crate::particles::neighbours::NeighbourList;
-use crate::scheme::fields::{Fields, PairKernel};
+use crate::scheme::fields::Fields;
 
 mod shifting;
 mod xsph;
@@ -19,10 +19,8 @@ pub struct TransportInput<'a, const D: usize> {
     pub fields: &'a Fields<D>,
     /// Particle weights ω.
     pub omega: &'a [f64],
-    /// Neighbour pairs of the current stage.
+    /// Neighbours (with kernel values) of the current stage.
     pub neighbours: &'a NeighbourList<D>,
-    /// Kernel values of those pairs.
-    pub kernel: &'a PairKernel<D>,
 }
 
 /// A transport-velocity model, evaluated once per stage for all particles.

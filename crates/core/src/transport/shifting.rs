@@ -3,6 +3,7 @@
 
 use super::{TransportInput, TransportVelocity};
 use crate::Vector;
+use crate::particles::neighbours::Neighbour;
 use rayon::prelude::*;
 
 /// The volume V_j a neighbour counts with in the shifting sum.
@@ -48,8 +49,9 @@ impl ShiftWeight for UniformVolume {
 /// Engrg. 315, 25–49, doi:10.1016/j.cma.2016.10.028 (docs/theory.md §6.3–6.6): v0 = v + δv_s,
 /// δv_s,i = −2h U_max Σ_j V_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
 /// global speed U_max = max_j |v_j| (a local speed switches the shift off at stagnation
-/// points, docs/theory.md §6.3). At free surfaces (λ_min below `lambda_high`) only the
-/// tangential part is kept, and none below `lambda_low`. Next to a wall only the part along the
+/// points, docs/theory.md §6.3). At free surfaces (λ_min below `lambda_high` where the
+/// neighbourhood is cut off, docs/theory.md (6.4)) only the tangential part is kept, and none
+/// below `lambda_low`. Next to a wall only the part along the
 /// wall is kept: wall particles count in the sum (so the wall does not look like a free
 /// surface), but a shift towards or away from the wall would compress the fluid against it or
 /// open a gap, since no fluid can follow from the wall side (a closed box with a density pulse
@@ -77,6 +79,14 @@ pub struct Shifting<W: ShiftWeight> {
     pub lambda_high: f64,
 }
 
+/// A kernel sum Σ_j ω_j W_ij below this marks a cut-off neighbourhood (a free surface): the
+/// first surface layer has 0.79 (h/Δx = 1.33) or 0.69 (h/Δx = 2), the bulk ≈ 1 however
+/// strained. λ_min alone cannot tell the two apart: at the stagnation points of a Taylor–Green
+/// vortex the strain drives λ_min below λ_high within t U/L ≈ 0.1, and a surface-only
+/// projection there removed exactly the shift that keeps the particles even (L1 error 0.23
+/// instead of 0.035 at L/Δx = 25, docs/validation/taylor_green.md).
+const CUT_OFF: f64 = 0.9;
+
 impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
     fn name(&self) -> &'static str {
         "shifting"
@@ -84,27 +94,43 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
     fn compute(&self, input: &TransportInput<'_, D>, v0: &mut [Vector<D>]) {
         let f = input.fields;
         let u_max = f.v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
-        let (kern, nl) = (input.kernel, input.neighbours);
+        let nl = input.neighbours;
         v0.par_iter_mut().enumerate().for_each(|(i, out)| {
             let lambda = f.lambda[i];
-            if lambda < self.lambda_low || u_max == 0.0 {
+            if (lambda < self.lambda_low && f.shepard[i] < CUT_OFF) || u_max == 0.0 {
                 *out = f.v[i];
                 return;
             }
+            let term = |nb: &Neighbour<D>| {
+                let ratio = nb.w / self.w_reference;
+                let volume = W::volume(input.omega, nb.j as usize, self.reference_volume);
+                // The default n = 4 inline: `powi` with a run-time exponent is a library call.
+                let power = if self.exponent == 4 {
+                    let r2 = ratio * ratio;
+                    r2 * r2
+                } else {
+                    ratio.powi(self.exponent)
+                };
+                nb.grad * (volume * (1.0 + self.r * power))
+            };
             let mut sum = Vector::<D>::zeros();
-            nl.for_each(i, |nb| {
-                let ratio = kern.w[nb.pair] / self.w_reference;
-                let volume = W::volume(input.omega, nb.j, self.reference_volume);
-                let weight = volume * (1.0 + self.r * ratio.powi(self.exponent));
-                sum += kern.grad[nb.pair] * (nb.sign * weight);
-            });
+            // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off
+            // (a wall particle's row holds only its fluid side).
+            let mut cut_off = f.shepard[i] < CUT_OFF;
+            for nb in nl.fluid_neighbours(i) {
+                sum += term(nb);
+                cut_off |= f.shepard[nb.j as usize] < CUT_OFF;
+            }
+            for nb in nl.wall_neighbours(i) {
+                sum += term(nb);
+            }
             let mut shift = sum * (-2.0 * self.h * u_max);
             let limit = self.clamp * u_max;
             let norm = shift.norm();
             if norm > limit {
                 shift *= limit / norm;
             }
-            if lambda < self.lambda_high {
+            if lambda < self.lambda_high && cut_off {
                 let n = f.normal[i];
                 shift -= n * shift.dot(&n);
             }

@@ -21,11 +21,11 @@ impl<const D: usize> TransportVelocity<D> for Xsph {
         let f = input.fields;
         v0.par_iter_mut().enumerate().for_each(|(i, out)| {
             let mut sum = Vector::<D>::zeros();
-            input.neighbours.for_each(i, |nb| {
-                let j = nb.j;
+            for nb in input.neighbours.neighbours(i) {
+                let j = nb.j as usize;
                 let weight = input.omega[j] * 2.0 * f.rho[j] / (f.rho[i] + f.rho[j]);
-                sum += (f.v[j] - f.v[i]) * (weight * input.kernel.w[nb.pair]);
-            });
+                sum += (f.v[j] - f.v[i]) * (weight * nb.w);
+            }
             *out = f.v[i] + sum * self.epsilon;
         });
     }

@@ -21,6 +21,7 @@ from ._sphale import (
     Results,
     Simulation,
     __version__,
+    exact_riemann,
     read,
 )
 
@@ -28,6 +29,7 @@ __all__ = [
     "Case",
     "CaseError",
     "InstabilityError",
+    "exact_riemann",
     "Results",
     "Simulation",
     "parse_overrides",

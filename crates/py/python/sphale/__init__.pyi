@@ -104,6 +104,12 @@ class Simulation:
     def wall_bounces(self) -> int:
         """How many times a fluid particle crossed a wall and was put back (0 while the wall
         pressure alone holds the fluid)."""
+    @property
+    def evaluations(self) -> int:
+        """Right-hand-side evaluations so far (one per stage of each step)."""
+    @property
+    def pair_evaluations(self) -> int:
+        """Neighbour pairs visited so far, summed over the evaluations."""
     def write(self, path: _Path) -> None:
         """Appends the current state to an HDF5 file in the CLI's layout (created on first write)."""
 
@@ -128,3 +134,15 @@ def read(path: _Path) -> Results:
 
 def parse_overrides(items: Iterable[str]) -> dict[str, Any]:
     """``["time.end=0.1"]`` as an overrides dict, each value read as ``sphale run --set`` does."""
+def exact_riemann(
+    xi: npt.ArrayLike,
+    rho0: float,
+    c0: float,
+    gamma: float,
+    rho_left: float,
+    rho_right: float,
+    u_left: float = 0.0,
+    u_right: float = 0.0,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Density and velocity of the exact Riemann problem of a Tait fluid on the rays x/t = xi
+    (left state for x < 0)."""

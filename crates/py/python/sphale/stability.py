@@ -2,7 +2,7 @@
 
 A periodic n × n lattice at rest gets a small random density perturbation (acoustic noise:
 no initial velocity, so no vortical energy that no acoustic term could damp); the scheme runs
-N forward-Euler steps at its own Δt = 0.15 h/(C c0), and the acoustic energy
+N steps (forward Euler at its own Δt = 0.15 h/(C c0) unless told otherwise), and the acoustic energy
 
     E = Σ ω [½ ρ |v|² + ½ c0² (ρ − ρ̄)² / ρ̄]
 
@@ -36,9 +36,12 @@ def noise_box(
     n: int = 20,
     amplitude: float = 1e-3,
     seed: int = 0,
+    cfl: float = 0.15,
+    integrator: str = "euler",
 ) -> Simulation:
     """The periodic unit box of n × n particles (ρ0 = c0 = 1, Tait) at rest with density noise
-    of relative size ``amplitude``, ready to step with γ-SPH-ALE."""
+    of relative size ``amplitude``, ready to step with γ-SPH-ALE at Δt = ``cfl`` h/(C c) with
+    ``integrator`` (``euler``, ``ssp_rk2``, ``ssp_rk3``)."""
     case = Case.from_dict(
         {
             "name": "acoustic_noise",
@@ -53,7 +56,7 @@ def noise_box(
                 "gamma_variant": variant,
                 "transport": "eulerian",
             },
-            "time": {"end": 1e9},
+            "time": {"end": 1e9, "cfl": cfl, "integrator": integrator, "step_rule": "geometric"},
             "fluid": [{"min": [0.0, 0.0], "max": [1.0, 1.0]}],
         }
     )
@@ -78,13 +81,15 @@ def acoustic_growth(
     steps: int = 4000,
     amplitude: float = 1e-3,
     seed: int = 0,
+    cfl: float = 0.15,
+    integrator: str = "euler",
 ) -> float:
     """E_N / E_{N/2} of the noise box for N = ``steps``: ≤ 1 stable, ≫ 1 unstable.
 
     A run that blows up (``InstabilityError``) counts as unbounded growth: ``inf``."""
     from . import InstabilityError
 
-    sim = noise_box(gamma, alpha, variant, n, amplitude, seed)
+    sim = noise_box(gamma, alpha, variant, n, amplitude, seed, cfl, integrator)
     try:
         sim.step(steps // 2)
         half = acoustic_energy(sim)

@@ -1,0 +1,293 @@
+#!/usr/bin/env python3
+"""Speed against error: sphale's schemes and PySPH on the same scenes, in one run.
+
+    python3 scripts/bench.py                       # the full ladder (about an hour on 2 cores)
+    python3 scripts/bench.py --quick               # two resolutions per case (~10 min)
+    python3 scripts/bench.py --quick --full dam_break_pysph   # ... but the whole dam-break ladder
+    python3 scripts/bench.py --cases taylor_green,dam_break_pysph --no-peer
+    python3 scripts/bench.py --plot-only           # redraw from OUT/bench.csv
+
+Every point is one run in its own process (so its peak memory is its own), timed around the
+stepping alone: particles, steps, right-hand-side evaluations, wall seconds, particle-steps/s,
+particle-evaluations/s, pair interactions/s, peak resident memory and the case's error measure:
+
+  taylor_green     L1 velocity error at t = 2, mean | |v| − |v_exact| | / mean |v_exact|
+                   (PySPH's measure), against the analytic decaying vortex
+  shock_tube       L1 density error mean |ρ − ρ_exact| / (ρL − ρR) over x ∈ [−1, 1] at t c0 = 0.6
+                   against the exact Riemann solution
+  rotating_patch   kinetic-energy loss at t ω = 1 (the exact flow keeps its energy)
+  dam_break_pysph  surge front against Koshizuka & Oka's experiment: mean |Z − Z_exp| over
+                   their points with T = t √(2g/a) ≤ 2.7 (t ≤ 0.3 s)
+
+PySPH (scripts/peers/pysph_install.sh builds it into target/peers/pysph on first use) runs its
+own examples on the same scenes at matched resolutions: `taylor_green` with EDAC, its best
+scheme there, and `dam_break_2d` with WCSPH; the same error measures are taken from its output.
+Output in OUT (default target/bench): bench.csv, bench.md (the table) and one log-log PNG of
+error against wall time per case. The machine is shared: quote ratios from one run.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+PEER_DIR = Path(os.environ.get("PYSPH_DIR", ROOT / "target" / "peers" / "pysph"))
+KO_DATA = ROOT / "docs" / "validation" / "data" / "koshizuka_oka_1996_exp_pysph.csv"
+FLUXES = ("gamma", "hllc")
+# Resolutions: full ladder, and the --quick subset.
+LADDER = {
+    "taylor_green": ([25, 50, 100], [25, 50]),  # L/Δx
+    "shock_tube": ([100, 200, 400], [100, 200]),  # 1/Δx
+    "rotating_patch": ([25, 50, 100], [25, 50]),  # L/Δx
+    "dam_break_pysph": ([0.04, 0.02, 0.01], [0.04, 0.02]),  # Δx [m]
+}
+FIELDS = [
+    "case", "code", "scheme", "resolution", "particles", "steps", "evaluations",
+    "wall_s", "particle_steps_per_s", "particle_evals_per_s", "pairs_per_s",
+    "peak_rss_mb", "error",
+]
+
+
+# ----------------------------------------------------------------------------- sphale points
+def taylor_green_error(x, v, t, nu=0.01, speed=1.0):
+    """PySPH's L1 measure of |v| against the decaying Taylor–Green vortex on [0, 1]²."""
+    k = 2.0 * math.pi
+    decay = math.exp(-2.0 * nu * k * k * t)
+    u = -speed * decay * np.cos(k * x[:, 0]) * np.sin(k * x[:, 1])
+    w = speed * decay * np.sin(k * x[:, 0]) * np.cos(k * x[:, 1])
+    exact = np.hypot(u, w)
+    return float(np.mean(np.abs(np.linalg.norm(v, axis=1) - exact)) / np.mean(exact))
+
+
+def ko_front_error(t, front, a=1.0, g=9.81):
+    """Mean |Z − Z_exp| over Koshizuka & Oka's points inside the run (Z = x/a, T = t√(2g/a))."""
+    data = np.loadtxt(KO_DATA, delimiter=",", comments="#", skiprows=3)
+    T = np.asarray(t) * math.sqrt(2.0 * g / a)
+    Z = np.asarray(front) / a
+    inside = data[:, 0] <= T[-1] + 1e-9
+    return float(np.mean(np.abs(np.interp(data[inside, 0], T, Z) - data[inside, 1])))
+
+
+def sphale_case(name, flux, res):
+    import sphale
+
+    path = ROOT / "cases" / f"{name}.toml"
+    over = {"scheme.flux": flux}
+    if name in ("taylor_green", "rotating_patch"):
+        over["resolution.dx"] = 1.0 / res
+    elif name == "shock_tube":
+        dx = 1.0 / res
+        width = 12 * dx  # the periodic strip holds 3 kernel supports
+        over.update({"resolution.dx": dx, "domain.max": [2.0, width], "fluid.0.max": [2.0, width],
+                     "fluid.0.region.0.max": [0.0, width]})
+    elif name == "dam_break_pysph":
+        over["resolution.dx"] = res
+    if name == "rotating_patch":
+        over["time.end"] = 1.0
+    return sphale.Case.from_toml(path, overrides=over)
+
+
+def run_sphale(name, flux, res, threads):
+    import sphale
+
+    case = sphale_case(name, flux, res)
+    sim = sphale.Simulation(case, threads=threads)
+    n = len(sim)
+    ke0 = sim.diagnostics()["kinetic_energy"]
+    front = []
+    if name == "dam_break_pysph":
+        record = lambda s: front.append((s.time, float(s.positions[s.kind == 0][:, 0].max())))
+        record(sim)
+    start = time.perf_counter()
+    if name == "dam_break_pysph":
+        sim.run(every=0.005, callback=record)
+    else:
+        sim.run()
+    wall = time.perf_counter() - start
+    if name == "taylor_green":
+        error = taylor_green_error(sim.positions, sim.velocity, sim.time)
+    elif name == "shock_tube":
+        x, rho = sim.positions[:, 0], sim.density
+        inside = np.abs(x) <= 1.0
+        exact, _ = sphale.exact_riemann(x[inside] / sim.time, 1000.0, 10.0, 7.0, 1100.0, 1000.0)
+        error = float(np.mean(np.abs(rho[inside] - exact)) / 100.0)
+    elif name == "rotating_patch":
+        error = 1.0 - sim.diagnostics()["kinetic_energy"] / ke0
+    else:
+        t, z = zip(*front)
+        error = ko_front_error(t, z)
+    return dict(particles=n, steps=sim.steps, evaluations=sim.evaluations,
+                pair_evaluations=sim.pair_evaluations, wall_s=wall, error=error)
+
+
+def point(spec):
+    """One point, run in this (child) process; returns its row."""
+    name, code, scheme, res, threads = (spec[k] for k in ("case", "code", "scheme", "resolution", "threads"))
+    if code == "sphale":
+        out = run_sphale(name, scheme, res, threads)
+    else:
+        out = run_pysph(name, res, threads)
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    if code == "pysph":
+        out["peak_rss_mb"] = out.pop("peer_rss_mb")
+    return out
+
+
+# ------------------------------------------------------------------------------ PySPH points
+def peer_python():
+    """The peer's python, installed on first use (~5 min on 2 cores)."""
+    out = subprocess.run(["bash", str(ROOT / "scripts" / "peers" / "pysph_install.sh")], check=True,
+                         env={**os.environ, "PYSPH_DIR": str(PEER_DIR)}, capture_output=True, text=True)
+    return Path(out.stdout.strip().splitlines()[-1])
+
+
+def run_pysph(name, res, threads):
+    py = peer_python()
+    out = ROOT / "target" / "bench" / "pysph" / f"{name}_{res}.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    case = {"taylor_green": "taylor_green", "dam_break_pysph": "dam_break_2d"}[name]
+    # A passive OpenMP wait: with libgomp's spinning default PySPH's 2-thread runs are several
+    # times slower whenever anything else runs on a 2-core machine.
+    subprocess.run([str(py), str(ROOT / "scripts" / "peers" / "pysph_run.py"), case, str(out),
+                    "--threads", str(threads), "--res", str(res)], check=True,
+                   env={**os.environ, "PYSPH_DIR": str(PEER_DIR), "OMP_WAIT_POLICY": "PASSIVE"},
+                   stdout=subprocess.DEVNULL)
+    r = json.loads(out.read_text())
+    if name == "taylor_green":
+        error = r["errors"]["l1_speed"]
+    else:
+        t, z = zip(*r["front"])
+        error = ko_front_error(t, z)
+    return dict(particles=r["particles"], steps=r["steps"], evaluations=r["evaluations"],
+                pair_evaluations=None, wall_s=r["solve_s"], error=error, peer_rss_mb=r["peak_rss_mb"])
+
+
+# ------------------------------------------------------------------------------------ driver
+def plan(cases, quick, full_cases, peer):
+    points = []
+    for name in cases:
+        full, short = LADDER[name]
+        for res in short if quick and name not in full_cases else full:
+            for flux in FLUXES:
+                points.append(dict(case=name, code="sphale", scheme=flux, resolution=res))
+            if peer and name in ("taylor_green", "dam_break_pysph"):
+                scheme = "edac" if name == "taylor_green" else "wcsph"
+                points.append(dict(case=name, code="pysph", scheme=scheme, resolution=res))
+    return points
+
+
+def row(spec, out):
+    r = {**spec, **out}
+    n, wall = r["particles"], max(r["wall_s"], 1e-9)
+    r["particle_steps_per_s"] = n * r["steps"] / wall
+    r["particle_evals_per_s"] = n * r["evaluations"] / wall
+    pe = r.pop("pair_evaluations", None)
+    r["pairs_per_s"] = pe / wall if pe else ""
+    return {k: r.get(k, "") for k in FIELDS}
+
+
+def fmt(v):
+    if isinstance(v, float):
+        return f"{v:.3g}" if abs(v) < 1e4 else f"{v:.3e}"
+    return str(v)
+
+
+def write_markdown(rows, path, header):
+    with open(path, "w") as f:
+        f.write(header + "\n\n")
+        f.write("| " + " | ".join(FIELDS) + " |\n|" + "---|" * len(FIELDS) + "\n")
+        for r in rows:
+            f.write("| " + " | ".join(fmt(r[k]) for k in FIELDS) + " |\n")
+
+
+def plot(rows, out):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = {"taylor_green": "Taylor–Green, L1 |v| at t = 2",
+              "shock_tube": "shock tube, L1 ρ / (ρL − ρR)",
+              "rotating_patch": "rotating patch, KE loss at tω = 1",
+              "dam_break_pysph": "PySPH dam break, front vs Koshizuka & Oka"}
+    for name in sorted({r["case"] for r in rows}):
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        for (code, scheme) in sorted({(r["code"], r["scheme"]) for r in rows if r["case"] == name}):
+            pts = sorted((float(r["wall_s"]), abs(float(r["error"])), r["resolution"]) for r in rows
+                         if r["case"] == name and r["code"] == code and r["scheme"] == scheme)
+            style = "o-" if code == "sphale" else "s--"
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=f"{code} {scheme}")
+            for w, e, res in pts:
+                ax.annotate(str(res), (w, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel("error")
+        ax.set_title(labels.get(name, name), fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / f"{name}.png", dpi=120)
+        plt.close(fig)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--cases", default=",".join(LADDER), help="comma-separated subset of " + ", ".join(LADDER))
+    p.add_argument("--quick", action="store_true", help="the two coarsest resolutions only")
+    p.add_argument("--full", default="", help="with --quick: cases that still run their whole ladder")
+    p.add_argument("--no-peer", action="store_true", help="skip PySPH")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--out", type=Path, default=ROOT / "target" / "bench")
+    p.add_argument("--plot-only", action="store_true")
+    p.add_argument("--point", help=argparse.SUPPRESS)
+    a = p.parse_args()
+    if a.point:
+        print("POINT " + json.dumps(point(json.loads(a.point))), flush=True)
+        return
+    a.out.mkdir(parents=True, exist_ok=True)
+    csv_path = a.out / "bench.csv"
+    if a.plot_only:
+        with open(csv_path) as f:
+            rows = list(csv.DictReader(f))
+        plot(rows, a.out)
+        return
+    cases = [c for c in a.cases.split(",") if c]
+    unknown = [c for c in cases if c not in LADDER]
+    if unknown:
+        sys.exit(f"error: --cases: unknown case {unknown[0]!r}; choose from {', '.join(LADDER)}")
+    rows = []
+    for spec in plan(cases, a.quick, a.full.split(","), not a.no_peer):
+        spec["threads"] = a.threads
+        proc = subprocess.run([sys.executable, __file__, "--point", json.dumps(spec)],
+                              capture_output=True, text=True)
+        line = [l for l in proc.stdout.splitlines() if l.startswith("POINT ")]
+        if proc.returncode != 0 or not line:
+            print(f"FAILED {spec}: {proc.stderr.strip().splitlines()[-1:]}", flush=True)
+            continue
+        r = row({k: v for k, v in spec.items() if k != "threads"}, json.loads(line[0][6:]))
+        rows.append(r)
+        print(" ".join(f"{k}={fmt(r[k])}" for k in FIELDS), flush=True)
+        with open(csv_path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=FIELDS)
+            w.writeheader()
+            w.writerows(rows)
+    load = os.getloadavg()
+    header = (f"Measured {time.strftime('%Y-%m-%d')} on {platform.node()} ({os.cpu_count()} cores, "
+              f"{a.threads} threads; load average at the end {load[0]:.2f}); "
+              f"`python3 scripts/bench.py {' '.join(sys.argv[1:])}`.")
+    write_markdown(rows, a.out / "bench.md", header)
+    plot(rows, a.out)
+    print(f"wrote {csv_path}, {a.out / 'bench.md'} and the plots in {a.out}")
+
+
+if __name__ == "__main__":
+    main()
