@@ -44,12 +44,13 @@ fn run(nx: usize, flux: &str) -> (f64, f64) {
 
 /// Before the shifting's surface test looked at the kernel sum, strain at the stagnation
 /// points was taken for a free surface and the error stalled at 0.23 (L/Δx = 25) and 0.27
-/// (L/Δx = 50). Goal: under PySPH's EDAC error at the same resolution (0.026, docs/performance.md)
-/// plus a margin, and the kinetic energy within 10 %.
+/// (L/Δx = 50); before the viscous term was normalised it was 0.033. Goal: below PySPH's EDAC
+/// error at the same resolution (0.026, docs/performance.md); measured 0.0129. Kinetic energy
+/// within 10 %.
 #[test]
 fn gamma_sph_ale_follows_the_decaying_vortex() {
     let (l1, ke) = run(25, "gamma");
-    assert!(l1 < 0.04, "L1 |v| error {l1:.4} at L/Δx = 25");
+    assert!(l1 < 0.02, "L1 |v| error {l1:.4} at L/Δx = 25");
     assert!((ke - 1.0).abs() < 0.1, "kinetic energy {ke:.4} of the exact value");
 }
 

@@ -52,6 +52,8 @@ pub struct Workspace<const D: usize> {
     /// With an antisymmetric pair gradient: each fluid–fluid pair's exchange, computed once
     /// from its lower-index particle (the other member takes its negative).
     exchange: PairSlots<(PairFlux<D>, f64)>,
+    /// With viscosity: each fluid particle's normalisation κ of the viscous operator.
+    viscous_norm: Vec<f64>,
     /// With mirror walls: this stage's walls (dummies and ghosts) and the state with the
     /// ghosts appended (crate::boundary::mirror).
     walls: Walls<D>,
@@ -251,6 +253,7 @@ where
                 &state.omega,
                 &ws.fields,
                 &ws.neighbours,
+                &mut ws.viscous_norm,
                 &mut rates.momentum[..fluid],
             );
         }
