@@ -51,7 +51,10 @@ fn run(nx: usize, flux: &str) -> (f64, f64) {
 fn gamma_sph_ale_follows_the_decaying_vortex() {
     let (l1, ke) = run(25, "gamma");
     assert!(l1 < 0.02, "L1 |v| error {l1:.4} at L/Δx = 25");
-    assert!((ke - 1.0).abs() < 0.1, "kinetic energy {ke:.4} of the exact value");
+    assert!(
+        (ke - 1.0).abs() < 0.1,
+        "kinetic energy {ke:.4} of the exact value"
+    );
 }
 
 /// The convergence ladder of the validation page (L/Δx = 25, 50, 100; a few minutes).

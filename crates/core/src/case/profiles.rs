@@ -88,7 +88,11 @@ mod tests {
             let gx = (comp(x + e, y) - comp(x - e, y)) / (2.0 * e);
             let gy = (comp(x, y + e) - comp(x, y - e)) / (2.0 * e);
             let accel = v[0] * gx + v[1] * gy;
-            assert!((dp + rho * accel).abs() < 1e-4 * rho, "axis {axis}: {dp} vs {}", -rho * accel);
+            assert!(
+                (dp + rho * accel).abs() < 1e-4 * rho,
+                "axis {axis}: {dp} vs {}",
+                -rho * accel
+            );
             // Divergence-free.
             if axis == 0 {
                 let dvdy = (at(x, y + e).0[1] - at(x, y - e).0[1]) / (2.0 * e);

@@ -513,10 +513,7 @@ fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseEr
             }
             c.positive(&key("profile.length"), *length, "the vortex period")?;
             if !speed.is_finite() {
-                return Err(c.fail(
-                    &key("profile.speed"),
-                    "must be a finite speed".to_string(),
-                ));
+                return Err(c.fail(&key("profile.speed"), "must be a finite speed".to_string()));
             }
         }
         None => {}

@@ -212,7 +212,11 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
             ),
             _ => {
                 // The upwind member, picked without a branch on the (unpredictable) sign.
-                let (k, other, towards) = if flow >= 0.0 { (i, j, -rij) } else { (j, i, *rij) };
+                let (k, other, towards) = if flow >= 0.0 {
+                    (i, j, -rij)
+                } else {
+                    (j, i, *rij)
+                };
                 self.transported_from(f, k, other, &towards)
             }
         };

@@ -305,16 +305,17 @@ impl<const D: usize> NeighbourList<D> {
                     if i >= fluid {
                         break;
                     }
-                    for e in chunk.start[k] as usize..chunk.wall[k] as usize {
-                        let j = chunk.entries[e].j as usize;
+                    let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
+                    for (slot, nb) in reverse[from..to].iter_mut().zip(&chunk.entries[from..to]) {
+                        let j = nb.j as usize;
                         if j < i {
                             let (other, m) = (&rows[j / CHUNK], j % CHUNK);
-                            let from = other.start[m] as usize;
-                            let found = other.entries[from..other.wall[m] as usize]
+                            let start = other.start[m] as usize;
+                            let found = other.entries[start..other.wall[m] as usize]
                                 .iter()
-                                .position(|nb| nb.j as usize == i)
+                                .position(|back| back.j as usize == i)
                                 .expect("a pair is in both rows");
-                            reverse[e] = (from + found) as u32;
+                            *slot = (start + found) as u32;
                         }
                     }
                 }
@@ -343,10 +344,10 @@ impl<const D: usize> NeighbourList<D> {
                     if i >= fluid {
                         break;
                     }
-                    for e in chunk.start[k] as usize..chunk.wall[k] as usize {
-                        let nb = &chunk.entries[e];
+                    let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
+                    for (slot, nb) in out[from..to].iter_mut().zip(&chunk.entries[from..to]) {
                         if nb.j as usize > i {
-                            out[e] = value(i, nb);
+                            *slot = value(i, nb);
                         }
                     }
                 }
@@ -507,7 +508,11 @@ mod tests {
                 let (w, dw) = kernel(d.norm());
                 assert_eq!((nb.w, nb.grad), (w, nb.rij * dw));
                 // The same pair from j's row: exactly the negated separation and gradient.
-                let back = list.neighbours(j).iter().find(|b| b.j as usize == i).unwrap();
+                let back = list
+                    .neighbours(j)
+                    .iter()
+                    .find(|b| b.j as usize == i)
+                    .unwrap();
                 assert_eq!((back.rij, back.grad, back.w), (-nb.rij, -nb.grad, nb.w));
             }
         }

@@ -304,7 +304,11 @@ where
         let per_particle = f.lambda[start..end]
             .par_iter_mut()
             .zip(f.normal[start..end].par_iter_mut())
-            .zip(f.b[start..end].par_iter_mut().zip(f.div_v[start..end].par_iter_mut()))
+            .zip(
+                f.b[start..end]
+                    .par_iter_mut()
+                    .zip(f.div_v[start..end].par_iter_mut()),
+            )
             .zip(f.shepard[start..end].par_iter_mut())
             .enumerate();
         let one = |i: usize,
@@ -468,7 +472,8 @@ where
                     }
                 }
                 for nb in nl.wall_neighbours(i) {
-                    let (flux, vol) = self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad);
+                    let (flux, vol) =
+                        self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad);
                     q -= flux.momentum;
                     ale += vol;
                 }
