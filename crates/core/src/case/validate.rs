@@ -464,6 +464,24 @@ fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseEr
             region.velocity.as_deref(),
         )?;
     }
+    // The 2D analytic profiles and their finite parameters.
+    let two_dimensional = |name: &str| {
+        if d == 2 {
+            Ok(())
+        } else {
+            Err(c.fail(
+                &key("profile"),
+                format!("{name} is a 2D case; set dimension = 2"),
+            ))
+        }
+    };
+    let finite = |k: &str, v: f64, what: &str| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(c.fail(&key(k), format!("must be a finite {what}")))
+        }
+    };
     match &f.profile {
         Some(ProfileSpec::Hydrostatic { surface }) => {
             if s.gravity
@@ -487,34 +505,17 @@ fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseEr
             side,
             centre,
         }) => {
-            if d != 2 {
-                return Err(c.fail(
-                    &key("profile"),
-                    "the rotating patch is a 2D case; set dimension = 2".to_string(),
-                ));
-            }
+            two_dimensional("the rotating patch")?;
             c.positive(&key("profile.side"), *side, "the patch side")?;
-            if !omega.is_finite() {
-                return Err(c.fail(
-                    &key("profile.omega"),
-                    "must be a finite angular velocity".to_string(),
-                ));
-            }
+            finite("profile.omega", *omega, "angular velocity")?;
             if let Some(centre) = centre {
                 c.vector(&key("profile.centre"), centre)?;
             }
         }
         Some(ProfileSpec::TaylorGreen { speed, length }) => {
-            if d != 2 {
-                return Err(c.fail(
-                    &key("profile"),
-                    "the Taylor–Green vortex is a 2D case; set dimension = 2".to_string(),
-                ));
-            }
+            two_dimensional("the Taylor–Green vortex")?;
             c.positive(&key("profile.length"), *length, "the vortex period")?;
-            if !speed.is_finite() {
-                return Err(c.fail(&key("profile.speed"), "must be a finite speed".to_string()));
-            }
+            finite("profile.speed", *speed, "speed")?;
         }
         None => {}
     }

@@ -45,6 +45,20 @@ struct Rows<const D: usize> {
     walls: Vec<Neighbour<D>>,
 }
 
+impl<const D: usize> Rows<D> {
+    /// The fluid particles of chunk `c` (indices below `fluid`) with the entry range of their
+    /// fluid neighbours.
+    fn fluid_rows(
+        &self,
+        c: usize,
+        fluid: usize,
+    ) -> impl Iterator<Item = (usize, std::ops::Range<usize>)> + '_ {
+        (0..self.start.len() - 1)
+            .map(move |k| (c * CHUNK + k, self.start[k] as usize..self.wall[k] as usize))
+            .take_while(move |&(i, _)| i < fluid)
+    }
+}
+
 /// Particles sorted into cubic cells of edge ≥ the search radius.
 #[derive(Debug)]
 pub struct CellGrid<const D: usize> {
@@ -300,13 +314,8 @@ impl<const D: usize> NeighbourList<D> {
             .for_each(|(c, (reverse, chunk))| {
                 reverse.clear();
                 reverse.resize(chunk.entries.len(), u32::MAX);
-                for k in 0..chunk.start.len() - 1 {
-                    let i = c * CHUNK + k;
-                    if i >= fluid {
-                        break;
-                    }
-                    let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-                    for (slot, nb) in reverse[from..to].iter_mut().zip(&chunk.entries[from..to]) {
+                for (i, row) in chunk.fluid_rows(c, fluid) {
+                    for (slot, nb) in reverse[row.clone()].iter_mut().zip(&chunk.entries[row]) {
                         let j = nb.j as usize;
                         if j < i {
                             let (other, m) = (&rows[j / CHUNK], j % CHUNK);
@@ -339,13 +348,8 @@ impl<const D: usize> NeighbourList<D> {
             .for_each(|(c, (out, chunk))| {
                 out.clear();
                 out.resize(chunk.entries.len(), T::default());
-                for k in 0..chunk.start.len() - 1 {
-                    let i = c * CHUNK + k;
-                    if i >= fluid {
-                        break;
-                    }
-                    let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-                    for (slot, nb) in out[from..to].iter_mut().zip(&chunk.entries[from..to]) {
+                for (i, row) in chunk.fluid_rows(c, fluid) {
+                    for (slot, nb) in out[row.clone()].iter_mut().zip(&chunk.entries[row]) {
                         if nb.j as usize > i {
                             *slot = value(i, nb);
                         }
