@@ -8,7 +8,7 @@ use sphale_core::Vector;
 use sphale_core::boundary::walls::Walls;
 use sphale_core::case::{AnySimulation, Case};
 use sphale_core::flux::{HllcFlux, VanLeer};
-use sphale_core::operators::kernel::{SmoothingKernel, WendlandC2};
+use sphale_core::operators::kernel::{SmoothingKernel, WendlandC2, lattice_geometric_constant};
 use sphale_core::operators::renormalisation::{OneSided, PairGradient, Symmetric};
 use sphale_core::physics::eos::Tait;
 use sphale_core::scheme::{FluidScheme, Physics};
@@ -179,6 +179,8 @@ fn with_pair_gradient<A: PairGradient<2>>(seed: u64) -> Simulation<2> {
             rule: StepRule::Courant,
             cfl: 0.2,
             max_dt: None,
+            lattice_constant: lattice_geometric_constant::<WendlandC2, 2>(1.33),
+            lattice_rule: false,
         },
         Some(1),
     )

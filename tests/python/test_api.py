@@ -163,6 +163,28 @@ def test_steering_setters():
         sim.density = -np.ones(len(sim))
 
 
+def test_last_step_names_the_limit_that_set_it():
+    """The geometric rule with the lattice constant (2.07 for Wendland C2 at h/Δx 1.33), then
+    the β term's limit 1.5 h/(C βU) once βU is large (docs/theory.md §2.6, §9.3)."""
+    h, c_geom = 1.33 * 0.1, 2.07
+    sim = sphale.Simulation(sphale.Case.from_dict(dict(BOX, scheme={"flux": "gamma"})))
+    assert sim.last_step is None
+    sim.step(1)
+    s = sim.last_step
+    assert s["limit"] == "rule" and s["dt"] == sim.dt
+    assert s["dt"] == pytest.approx(0.3 * h / (c_geom * s["c_max"]), rel=5e-3)
+    assert s["dt_positivity"] > s["dt"]
+    case = dict(BOX, scheme={"flux": "gamma", "beta": 200.0})
+    sim = sphale.Simulation(sphale.Case.from_dict(case))
+    v = np.zeros((len(sim), 2))
+    v[:, 0] = 0.5
+    sim.velocity = v
+    sim.step(1)
+    s = sim.last_step
+    assert s["limit"] == "dissipation"
+    assert s["dt"] == pytest.approx(1.5 * h / (c_geom * 200.0 * 0.5), rel=5e-3)
+
+
 def test_run_calls_back_and_stops_when_asked():
     sim = sphale.Simulation(sphale.Case.from_dict(BOX))
     seen = []

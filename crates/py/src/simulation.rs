@@ -152,6 +152,26 @@ impl PySimulation {
         with_simulation!(&self.sim, s => s.last_dt())
     }
 
+    /// The last step (None before the first): ``dt``, ``limit`` (what set it: "rule",
+    /// "dissipation", "gravity", "viscosity", "max_dt", "positivity" or "target"), and its
+    /// first stage's ``c_max`` (largest sound speed), ``c_geom`` (the geometric constant C
+    /// measured on the particles), ``w_max`` (largest |v − v0|) and ``dt_positivity`` (the
+    /// positivity limit that caps the next step).
+    #[getter]
+    fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(r) = with_simulation!(&self.sim, s => s.last_step()) else {
+            return Ok(None);
+        };
+        let out = PyDict::new(py);
+        out.set_item("dt", r.dt)?;
+        out.set_item("limit", r.limit.name())?;
+        out.set_item("c_max", r.info.c_max)?;
+        out.set_item("c_geom", r.info.c_geom)?;
+        out.set_item("w_max", r.info.w_max)?;
+        out.set_item("dt_positivity", r.info.dt_rho)?;
+        Ok(Some(out))
+    }
+
     /// Completed steps.
     #[getter]
     fn steps(&self) -> u64 {

@@ -3,9 +3,9 @@
 
 use super::profiles::{hydrostatic_density, rotating_patch_pressure, taylor_green};
 use super::spec::{
-    EosSpec, FluidSpec, FluxKind, GammaVariantKind, IntegratorKind, KernelKind, LimiterKind,
-    ProfileSpec, ReconstructionKind, ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
-    WallSpec,
+    CaseSpec, EosSpec, FluidSpec, FluxKind, GammaVariantKind, GeometricConstantKind,
+    IntegratorKind, KernelKind, LimiterKind, ProfileSpec, ReconstructionKind, ShiftWeightKind,
+    StepRuleKind, TransportKind, TransportedKind, WallSpec,
 };
 use super::wall_lattice::{mirror_planes, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
@@ -13,7 +13,9 @@ use crate::boundary::walls::{Block, Walls};
 use crate::flux::{
     FirstOrder, GammaFlux, GammaVariant, HllcFlux, Minmod, NumericalFlux, Transported, VanLeer,
 };
-use crate::operators::kernel::{CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4};
+use crate::operators::kernel::{
+    CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4, lattice_geometric_constant,
+};
 use crate::operators::renormalisation::lattice_surface_lambdas;
 use crate::operators::renormalisation::{Plain, Symmetric};
 use crate::particles::{ParticleKind, Particles};
@@ -113,6 +115,8 @@ fn with_eos<const D: usize, E: EquationOfState>(
         },
         cfl: s.cfl(),
         max_dt: s.time.max_dt,
+        lattice_constant: geometric_constant::<D>(s),
+        lattice_rule: s.time.geometric_constant == Some(GeometricConstantKind::Lattice),
     };
     Simulation::new(
         particles, domain, engine, transport, integrator, control, threads,
@@ -249,6 +253,17 @@ fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>
         engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
             kernel, eos, flux, clamp, body, walls,
         ))
+    }
+}
+
+/// C of the geometric step rule: the lattice value for the case's kernel, h/Δx and dimension
+/// (docs/theory.md §2.6, (9.5)).
+fn geometric_constant<const D: usize>(s: &CaseSpec) -> f64 {
+    let h_over_dx = s.resolution.h_over_dx;
+    match s.kernel.kind {
+        KernelKind::WendlandC2 => lattice_geometric_constant::<WendlandC2, D>(h_over_dx),
+        KernelKind::WendlandC4 => lattice_geometric_constant::<WendlandC4, D>(h_over_dx),
+        KernelKind::CubicSpline => lattice_geometric_constant::<CubicSpline, D>(h_over_dx),
     }
 }
 

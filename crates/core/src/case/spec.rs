@@ -289,6 +289,16 @@ pub enum StepRuleKind {
     Geometric,
 }
 
+/// Which C the geometric rule uses (docs/theory.md §2.6).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GeometricConstantKind {
+    /// h max_i Σ_j ω_j |∇W_ij| on the particle set at every stage.
+    Measured,
+    /// Its value on the lattice of the case's kernel and h/Δx, for the whole run.
+    Lattice,
+}
+
 /// Reconstructions.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -347,6 +357,8 @@ pub struct TimeSpec {
     pub step_rule: Option<StepRuleKind>,
     /// Courant number of the rule (default 0.4 for `courant`, 0.3 for `geometric`).
     pub cfl: Option<f64>,
+    /// C of the geometric rule: `measured` (default) or `lattice`.
+    pub geometric_constant: Option<GeometricConstantKind>,
     /// Optional cap on Δt.
     pub max_dt: Option<f64>,
 }
@@ -370,8 +382,8 @@ impl CaseSpec {
     }
 
     /// The Courant number, defaulted by rule. The talk's γ-SPH-ALE value is 0.15; 0.3 halves
-    /// the steps with every validation case passing (at 0.5 the hydrostatic tank loses
-    /// positivity within 70 steps), and MUSCL-HLLC with SSP-RK2 runs at 0.4
+    /// the steps with every validation case passing (the step scales γ-SPH-ALE's dissipation;
+    /// at 0.5 the tank impact's lowest sensor rises late), and MUSCL-HLLC with SSP-RK2 runs at 0.4
     /// (docs/theory.md §5.8, §9.2, docs/performance.md).
     pub fn cfl(&self) -> f64 {
         self.time.cfl.unwrap_or(match self.step_rule() {

@@ -114,6 +114,12 @@ impl<L: Limiter> GammaFlux<L> {
         }
     }
 
+    /// U = max(max_i |v_i|, the velocity floor) of the residual dissipation at this stage.
+    fn velocity_scale<const D: usize>(&self, f: &Fields<D>) -> f64 {
+        let v_max = f.v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
+        v_max.max(self.velocity_floor)
+    }
+
     /// ρ and ρv of particle `k` reconstructed towards its partner at `towards` = x_partner − x_k.
     #[inline(always)]
     fn transported_from<const D: usize>(
@@ -140,6 +146,16 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
     // D^R·v for the α term (and the slopes of the reconstructed transport).
     const NEEDS_GRADIENTS: bool = true;
     type Scratch = GammaScratch<D>;
+
+    /// βU of the velocity-residual dissipation (5.7): a pair pressure ½βρU Δv_n, the form of an
+    /// acoustic dissipation at speed βU.
+    fn dissipation_speed(&self, f: &Fields<D>) -> f64 {
+        if self.beta > 0.0 {
+            self.beta * self.velocity_scale(f)
+        } else {
+            0.0
+        }
+    }
 
     fn prepare<E: EquationOfState>(
         &self,
@@ -170,8 +186,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
                 *pi = p[i] - alpha * dt * rho[i] * c[i] * c[i] * grad_v[i].trace();
             });
         if self.beta > 0.0 {
-            let v_max = f.v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
-            s.velocity_scale = v_max.max(self.velocity_floor);
+            s.velocity_scale = self.velocity_scale(f);
         }
         if particle {
             // D^R Ψ = (c²/ρ) D^R ρ − g, exact for the barotropic enthalpy to first order.

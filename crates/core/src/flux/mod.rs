@@ -71,6 +71,11 @@ pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
         gravity: Option<Vector<D>>,
         scratch: &mut Self::Scratch,
     );
+    /// The speed of an explicit dissipation of this flux that the step size must resolve
+    /// besides the sound speed (time::step_size::StepLimit::Dissipation); none by default.
+    fn dissipation_speed(&self, _fields: &Fields<D>) -> f64 {
+        0.0
+    }
     /// G_ij·A_ij for the pair (i, j) with `rij` = x_i − x_j and `a` = A_ij; i is the left state.
     #[allow(clippy::too_many_arguments)]
     fn pair_flux<E: EquationOfState>(

@@ -168,9 +168,51 @@ impl<K: Kernel, const D: usize> SmoothingKernel<K, D> {
     }
 }
 
+/// The offsets k ≠ 0 of the unit lattice Z^D with |k_a| ≤ `reach` on every axis: a particle's
+/// neighbours on the cell-centred lattice of spacing 1, for lattice reference values.
+pub fn lattice_offsets<const D: usize>(reach: i64) -> impl Iterator<Item = SVector<f64, D>> {
+    let side = (2 * reach + 1) as usize;
+    (0..side.pow(D as u32)).filter_map(move |flat| {
+        let mut k = flat;
+        let offset = SVector::<f64, D>::from_fn(|_, _| {
+            let c = (k % side) as i64 - reach;
+            k /= side;
+            c as f64
+        });
+        (offset.norm() > 0.0).then_some(offset)
+    })
+}
+
+/// The geometric constant C = h Σ_j ω_j |∇W_ij| of docs/theory.md (2.8) on the cell-centred
+/// lattice (ω = Δx^D) for kernel `K` at `h_over_dx`: the constant of the γ-SPH-ALE step rule.
+pub fn lattice_geometric_constant<K: Kernel, const D: usize>(h_over_dx: f64) -> f64 {
+    let kernel = SmoothingKernel::<K, D>::new(h_over_dx);
+    let reach = (2.0 * h_over_dx).ceil() as i64;
+    let sum: f64 = lattice_offsets::<D>(reach)
+        .map(|k| kernel.gradient(&k).norm())
+        .sum();
+    h_over_dx * sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The table of docs/theory.md §2.6.
+    #[test]
+    fn lattice_geometric_constants_match_the_table() {
+        let cases = [
+            (lattice_geometric_constant::<WendlandC2, 2>(1.33), 2.07),
+            (lattice_geometric_constant::<WendlandC2, 2>(2.0), 2.26),
+            (lattice_geometric_constant::<WendlandC4, 2>(1.33), 2.28),
+            (lattice_geometric_constant::<CubicSpline, 2>(1.33), 2.03),
+            (lattice_geometric_constant::<WendlandC2, 3>(1.33), 2.82),
+            (lattice_geometric_constant::<CubicSpline, 3>(1.2), 2.65),
+        ];
+        for (c, table) in cases {
+            assert!((c - table).abs() < 0.01, "{c} against {table}");
+        }
+    }
 
     /// ∫ W dV by a midpoint rule on a fine lattice covering the support.
     fn lattice_integral<K: Kernel, const D: usize>(n: usize) -> f64 {

@@ -142,17 +142,9 @@ pub fn lattice_surface_lambdas<K: crate::operators::kernel::Kernel, const D: usi
     let reach = (2.0 * h_over_dx).ceil() as i64 + 1;
     let lambda_at = |depth: i64| {
         let mut e = Matrix::<D>::zeros();
-        // Offsets of every lattice neighbour; the last axis is vertical, fluid at k ≤ 0.
-        let side = (2 * reach + 1) as usize;
-        for flat in 0..side.pow(D as u32) {
-            let mut k = flat;
-            let offset = Vector::<D>::from_fn(|_, _| {
-                let c = (k % side) as i64 - reach;
-                k /= side;
-                c as f64
-            });
-            let height = -(depth as f64) + offset[D - 1];
-            if height > 0.0 || offset.norm() == 0.0 {
+        // The last axis is vertical, fluid at k ≤ 0.
+        for offset in crate::operators::kernel::lattice_offsets::<D>(reach) {
+            if offset[D - 1] > depth as f64 {
                 continue;
             }
             // x_i − x_j = −offset; E += ω ∇W_ij ⊗ (x_j − x_i) with Δx = ω = 1.

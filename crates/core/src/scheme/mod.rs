@@ -27,8 +27,12 @@ use std::marker::PhantomData;
 /// Per-stage extremes that set the time step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StageInfo {
-    /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| (docs/theory.md (2.8), used in (9.5)).
+    /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| measured on this stage's particles
+    /// (docs/theory.md (2.8), used in (9.5)).
     pub c_geom: f64,
+    /// The speed of the flux's explicit dissipation that the step must resolve (βU of the γ
+    /// flux's velocity-residual term; 0 for the other fluxes, docs/theory.md §9.3).
+    pub dissipation_speed: f64,
     /// Positivity limit Δt_ρ = min_i m_i / (mass outflow rate of i) of this stage
     /// (docs/theory.md (5.8)).
     pub dt_rho: f64,
@@ -232,6 +236,7 @@ where
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         let mut info = StageInfo {
             c_geom,
+            dissipation_speed: self.flux.dissipation_speed(&ws.fields),
             dt_rho: f64::INFINITY,
             c_max,
             w_max,

@@ -10,7 +10,7 @@ use crate::particles::Particles;
 use crate::physics::eos::EquationOfState;
 use crate::scheme::{FluidScheme, StageInfo, Workspace};
 use crate::time::integrators::{Integrator, Rates, State};
-use crate::time::step_size::{StepChoice, TimeStepControl};
+use crate::time::step_size::{StepChoice, StepLimit, TimeStepControl};
 use crate::transport::TransportVelocity;
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -151,6 +151,8 @@ pub struct Instability {
 pub struct StepReport {
     /// The step size used.
     pub dt: f64,
+    /// What set it.
+    pub limit: StepLimit,
     /// Extremes of the first stage.
     pub info: StageInfo,
 }
@@ -177,7 +179,7 @@ pub struct Simulation<const D: usize> {
     scratch: [State<D>; 2],
     first_rates: Rates<D>,
     rates: Rates<D>,
-    last_dt: f64,
+    last: Option<StepReport>,
     dt_rho: f64,
     wall_bounces: u64,
     evaluations: u64,
@@ -213,7 +215,7 @@ impl<const D: usize> Simulation<D> {
             scratch: [State::default(), State::default()],
             first_rates: Rates::default(),
             rates: Rates::default(),
-            last_dt: 0.0,
+            last: None,
             dt_rho: f64::INFINITY,
             wall_bounces: 0,
             evaluations: 0,
@@ -240,9 +242,20 @@ impl<const D: usize> Simulation<D> {
         self.install(rayon::current_num_threads)
     }
 
+    /// The neighbours and derived fields of the last evaluated stage (inspection, benchmarks).
+    pub fn workspace(&self) -> &Workspace<D> {
+        self.engine.workspace()
+    }
+
     /// The step size of the last completed step (0 before the first).
     pub fn last_dt(&self) -> f64 {
-        self.last_dt
+        self.last.map_or(0.0, |r| r.dt)
+    }
+
+    /// What the last completed step did: its size, the limit that set it, and its first stage's
+    /// extremes (None before the first step).
+    pub fn last_step(&self) -> Option<StepReport> {
+        self.last
     }
 
     /// How many times, over the steps so far, a fluid particle crossed a wall surface and was
@@ -325,7 +338,7 @@ impl<const D: usize> Simulation<D> {
             dt_rho: self.dt_rho,
             remaining: t_max - self.time,
         };
-        let mut lands = false;
+        let (mut lands, mut limit) = (false, StepLimit::Rule);
         let (engine, transport, domain) = (&mut self.engine, &*self.transport, &self.domain);
         let (info, dt) = engine.evaluate(
             &self.u,
@@ -333,8 +346,8 @@ impl<const D: usize> Simulation<D> {
             transport,
             &mut self.first_rates,
             &mut |info| {
-                let (dt, l) = choice.choose(info);
-                lands = l;
+                let (dt, which, l) = choice.choose(info);
+                (limit, lands) = (which, l);
                 dt
             },
         );
@@ -362,9 +375,10 @@ impl<const D: usize> Simulation<D> {
         self.store_state();
         self.time = if lands { t_max } else { self.time + dt };
         self.step += 1;
-        self.last_dt = dt;
         self.dt_rho = info.dt_rho;
-        Ok(StepReport { dt, info })
+        let report = StepReport { dt, limit, info };
+        self.last = Some(report);
+        Ok(report)
     }
 
     fn load_state(&mut self) {

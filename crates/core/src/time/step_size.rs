@@ -9,14 +9,15 @@ pub enum StepRule {
     /// Δt = cfl · h / (max_i c_i + max_i |v_i − v0_i|), the two maxima taken separately: the
     /// Courant rule of the Riemann scheme (docs/theory.md (9.4)).
     Courant,
-    /// Δt = cfl · h / (C c_max) with C = h max_i Σ_j ω_j |∇W_ij| measured on the particle set:
-    /// the γ-SPH-ALE rule, cfl = 0.15 in the talk (Collé & Vila 2017;
-    /// docs/theory.md (9.5), §5.10).
+    /// Δt = cfl · h / (C c_max) with C = h max_i Σ_j ω_j |∇W_ij| measured on the particle set,
+    /// or its lattice value ([`TimeStepControl::lattice_constant`]): the γ-SPH-ALE rule,
+    /// cfl = 0.15 in the talk (Collé & Vila 2017; docs/theory.md (9.5), §2.6, §5.10).
     Geometric,
 }
 
-/// Time-step control; under gravity also Δt ≤ 0.25 √(h/|g|), and always Δt ≤ the previous
-/// step's positivity limit Δt_ρ (docs/theory.md (5.8), (9.6)).
+/// Time-step control; under gravity also Δt ≤ 0.25 √(h/|g|), with the β dissipation Δt ≤ 1.5
+/// h/(C βU), and always Δt ≤ the previous step's positivity limit Δt_ρ (docs/theory.md (5.8),
+/// (9.6)).
 #[derive(Clone, Copy, Debug)]
 pub struct TimeStepControl {
     /// Which rule.
@@ -25,6 +26,51 @@ pub struct TimeStepControl {
     pub cfl: f64,
     /// Optional hard cap on Δt.
     pub max_dt: Option<f64>,
+    /// C on the lattice of the case's kernel and h/Δx
+    /// (`operators::kernel::lattice_geometric_constant`): the β limit's C always, and the
+    /// geometric rule's where `lattice_rule` is set.
+    pub lattice_constant: f64,
+    /// Whether the geometric rule uses `lattice_constant` instead of the C measured at each
+    /// stage (`time.geometric_constant = "lattice"`, docs/theory.md §2.6).
+    pub lattice_rule: bool,
+}
+
+/// Δt · C · βU / h at which the velocity-residual dissipation (β) of the γ flux may step: the
+/// hydrostatic tank (β = 50) ran at 1.5 and 2.0 and lost positivity at 2.5 (docs/theory.md §9.3).
+const DISSIPATION_NUMBER: f64 = 1.5;
+
+/// Which limit set the step size (what a user reads to see why a run takes many steps).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepLimit {
+    /// The step rule, (9.4) or (9.5).
+    Rule,
+    /// The γ flux's velocity-residual dissipation β (docs/theory.md §5.6, §9.3).
+    Dissipation,
+    /// 0.25 √(h/|g|).
+    Gravity,
+    /// 0.125 h²/ν.
+    Viscosity,
+    /// `time.max_dt`.
+    Cap,
+    /// The previous step's positivity limit Δt_ρ (5.8).
+    Positivity,
+    /// Landing on an output or end time (9.7).
+    Target,
+}
+
+impl StepLimit {
+    /// Lower-case name, as output and the Python API show it.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepLimit::Rule => "rule",
+            StepLimit::Dissipation => "dissipation",
+            StepLimit::Gravity => "gravity",
+            StepLimit::Viscosity => "viscosity",
+            StepLimit::Cap => "max_dt",
+            StepLimit::Positivity => "positivity",
+            StepLimit::Target => "target",
+        }
+    }
 }
 
 /// Everything the step-size choice reads, so it can run inside the scheme's evaluation.
@@ -38,31 +84,108 @@ pub(crate) struct StepChoice {
 }
 
 impl StepChoice {
-    /// The step size, and whether it lands exactly on the target time.
-    pub(crate) fn choose(&self, info: &StageInfo) -> (f64, bool) {
+    /// C of the geometric rule at this stage.
+    fn geometric_constant(&self, info: &StageInfo) -> f64 {
+        if self.control.lattice_rule {
+            self.control.lattice_constant
+        } else {
+            info.c_geom.max(1e-300)
+        }
+    }
+
+    /// The step size, the limit that set it, and whether it lands exactly on the target time.
+    pub(crate) fn choose(&self, info: &StageInfo) -> (f64, StepLimit, bool) {
         let c = &self.control;
-        let mut dt = match c.rule {
+        let rule = match c.rule {
             StepRule::Courant => c.cfl * self.h / (info.c_max + info.w_max),
-            StepRule::Geometric => c.cfl * self.h / (info.c_geom.max(1e-300) * info.c_max),
+            StepRule::Geometric => c.cfl * self.h / (self.geometric_constant(info) * info.c_max),
         };
-        if let Some(g) = self.gravity.filter(|&g| g > 0.0) {
-            dt = dt.min(0.25 * (self.h / g).sqrt());
+        let dissipation = (info.dissipation_speed > 0.0)
+            .then(|| DISSIPATION_NUMBER * self.h / (c.lattice_constant * info.dissipation_speed));
+        let limits = [
+            (StepLimit::Dissipation, dissipation),
+            (
+                StepLimit::Gravity,
+                self.gravity
+                    .filter(|&g| g > 0.0)
+                    .map(|g| 0.25 * (self.h / g).sqrt()),
+            ),
+            (StepLimit::Viscosity, self.viscous),
+            (StepLimit::Cap, c.max_dt),
+            (StepLimit::Positivity, Some(self.dt_rho)),
+        ];
+        let (mut dt, mut limit) = (rule, StepLimit::Rule);
+        for (which, value) in limits {
+            if let Some(v) = value.filter(|&v| v < dt) {
+                (dt, limit) = (v, which);
+            }
         }
-        if let Some(limit) = self.viscous {
-            dt = dt.min(limit);
-        }
-        if let Some(cap) = c.max_dt {
-            dt = dt.min(cap);
-        }
-        dt = dt.min(self.dt_rho);
         // Land exactly on the target instead of leaving a sliver step behind.
         let remaining = self.remaining;
         if remaining <= dt {
-            (remaining, true)
+            (remaining, StepLimit::Target, true)
         } else if remaining < 2.0 * dt {
-            (0.5 * remaining, false)
+            (0.5 * remaining, StepLimit::Target, false)
         } else {
-            (dt, false)
+            (dt, limit, false)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn choice(rule: StepRule, dt_rho: f64, remaining: f64) -> StepChoice {
+        StepChoice {
+            control: TimeStepControl {
+                rule,
+                cfl: 0.5,
+                max_dt: None,
+                lattice_constant: 2.0,
+                lattice_rule: true,
+            },
+            h: 0.1,
+            gravity: Some(10.0),
+            viscous: None,
+            dt_rho,
+            remaining,
+        }
+    }
+
+    fn info(dissipation_speed: f64) -> StageInfo {
+        StageInfo {
+            c_geom: 4.0,
+            dissipation_speed,
+            dt_rho: f64::INFINITY,
+            c_max: 10.0,
+            w_max: 2.0,
+        }
+    }
+
+    /// Each limit binds where it is the smallest, and the report names it.
+    #[test]
+    fn the_smallest_limit_sets_the_step_and_is_named() {
+        let inf = f64::INFINITY;
+        // Geometric: 0.5 · 0.1 / (2 · 10) = 2.5e-3; Courant: 0.5 · 0.1 / 12.
+        let (dt, limit, _) = choice(StepRule::Geometric, inf, 1.0).choose(&info(0.0));
+        assert_eq!((dt, limit), (2.5e-3, StepLimit::Rule));
+        // The measured C = 4 instead of the lattice's 2.
+        let mut measured = choice(StepRule::Geometric, inf, 1.0);
+        measured.control.lattice_rule = false;
+        assert_eq!(measured.choose(&info(0.0)).0, 1.25e-3);
+        let (dt, _, _) = choice(StepRule::Courant, inf, 1.0).choose(&info(0.0));
+        assert_eq!(dt, 0.05 / 12.0);
+        // βU = 100: 1.5 · 0.1 / (2 · 100) = 7.5e-4.
+        let (dt, limit, _) = choice(StepRule::Geometric, inf, 1.0).choose(&info(100.0));
+        assert!((dt - 7.5e-4).abs() < 1e-15);
+        assert_eq!(limit, StepLimit::Dissipation);
+        let (dt, limit, _) = choice(StepRule::Geometric, 1e-4, 1.0).choose(&info(100.0));
+        assert_eq!((dt, limit), (1e-4, StepLimit::Positivity));
+        // Gravity: 0.25 √(0.1/10) = 0.025 does not bind here.
+        let (dt, limit, lands) = choice(StepRule::Geometric, inf, 2e-3).choose(&info(0.0));
+        assert_eq!((dt, limit, lands), (2e-3, StepLimit::Target, true));
+        let (dt, limit, lands) = choice(StepRule::Geometric, inf, 4e-3).choose(&info(0.0));
+        assert_eq!((dt, limit, lands), (2e-3, StepLimit::Target, false));
     }
 }
