@@ -142,7 +142,7 @@ fn all_pairs<F: NumericalFlux<2>>(sim: &Simulation<2>, flux: &F, eos: &Tait) -> 
     for i in 0..sim.particles.fluid_count() {
         for nb in nl.fluid_neighbours(i) {
             let j = nb.j as usize;
-            let a = Symmetric::<2>::a_ij(&f.b[i], &f.b[j], &nb.grad);
+            let a = Symmetric::<2>::a_ij(&f.b[i], &f.b[j], &nb.grad());
             total += flux.pair_flux(eos, f, &scratch, i, j, &nb.rij, &a).momentum;
         }
     }

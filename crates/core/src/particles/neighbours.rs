@@ -21,12 +21,21 @@ use rayon::prelude::*;
 pub struct Neighbour<const D: usize> {
     /// Separation x_i − x_j (minimum image).
     pub rij: Vector<D>,
-    /// ∇_{x_i} W(x_i − x_j): points from i towards j.
-    pub grad: Vector<D>,
+    /// (1/r) dW/dr at r = |x_i − x_j|, so that ∇W_ij = `dw` r_ij ([`Neighbour::grad`]): a
+    /// scalar rather than the vector saves a sixth of the rows' memory.
+    pub dw: f64,
     /// W_ij.
     pub w: f64,
     /// Index j.
     pub j: u32,
+}
+
+impl<const D: usize> Neighbour<D> {
+    /// ∇_{x_i} W(x_i − x_j): points from i towards j.
+    #[inline(always)]
+    pub fn grad(&self) -> Vector<D> {
+        self.rij * self.dw
+    }
 }
 
 /// Particles per chunk of rows: small enough that both threads get many chunks, large
@@ -281,12 +290,7 @@ impl<const D: usize> NeighbourList<D> {
                         let d2 = rij.norm_squared();
                         if d2 < r2 {
                             let (w, dw) = kernel(d2.sqrt());
-                            let nb = Neighbour {
-                                rij,
-                                grad: rij * dw,
-                                w,
-                                j,
-                            };
+                            let nb = Neighbour { rij, dw, w, j };
                             if ju < fluid {
                                 entries.push(nb);
                             } else {
@@ -510,14 +514,14 @@ mod tests {
                 let d = domain.minimum_image(x[i] - x[j]);
                 assert!((nb.rij - d).norm() < 1e-14);
                 let (w, dw) = kernel(d.norm());
-                assert_eq!((nb.w, nb.grad), (w, nb.rij * dw));
+                assert_eq!((nb.w, nb.grad()), (w, nb.rij * dw));
                 // The same pair from j's row: exactly the negated separation and gradient.
                 let back = list
                     .neighbours(j)
                     .iter()
                     .find(|b| b.j as usize == i)
                     .unwrap();
-                assert_eq!((back.rij, back.grad, back.w), (-nb.rij, -nb.grad, nb.w));
+                assert_eq!((back.rij, back.grad(), back.w), (-nb.rij, -nb.grad(), nb.w));
             }
         }
         assert_eq!(list.pair_count() * 2, total);

@@ -52,7 +52,7 @@ impl Viscosity {
                 .iter()
                 .map(|nb| {
                     let r2 = nb.rij.norm_squared();
-                    omega[nb.j as usize] * nb.rij.dot(&nb.grad) * r2 / (r2 + eta2)
+                    omega[nb.j as usize] * nb.rij.dot(&nb.grad()) * r2 / (r2 + eta2)
                 })
                 .sum();
             -sum / D as f64
@@ -62,7 +62,7 @@ impl Viscosity {
             let term = |nb: &crate::particles::neighbours::Neighbour<D>, norm: f64| {
                 let j = nb.j as usize;
                 // rij·∇W_ij is the same from either end (both flip).
-                let r_dot_grad = nb.rij.dot(&nb.grad);
+                let r_dot_grad = nb.rij.dot(&nb.grad());
                 let mu = self.nu * (f.rho[i] + f.rho[j]);
                 (f.v[i] - f.v[j])
                     * (omega[j] * mu * r_dot_grad / ((nb.rij.norm_squared() + eta2) * norm))

@@ -175,7 +175,7 @@ where
             .flat_map(|i| {
                 nl.wall_neighbours(i).iter().map(move |nb| {
                     let w = nb.j as usize;
-                    let (flux, _) = self.wall_exchange(&ws.omega, walls, f, i, w, &nb.grad);
+                    let (flux, _) = self.wall_exchange(&ws.omega, walls, f, i, w, &nb.grad());
                     WallLoad {
                         at: x[w] + nb.rij * 0.5,
                         normal: walls.normal[w - walls.first],
@@ -248,7 +248,7 @@ where
         if A::ANTISYMMETRIC {
             let (f, omega) = (&ws.fields, &state.omega);
             ws.neighbours.fill_pairs(fluid, &mut ws.exchange, |i, nb| {
-                self.exchange(omega, f, scratch, i, nb.j as usize, &nb.rij, &nb.grad)
+                self.exchange(omega, f, scratch, i, nb.j as usize, &nb.rij, &nb.grad())
             });
         }
         info.dt_rho = self.rates(state, walls, ws, scratch, rates, fluid);
@@ -328,10 +328,10 @@ where
             let mut sv = Matrix::<D>::zeros();
             for nb in nl.neighbours(i) {
                 let j = nb.j as usize;
-                let g = nb.grad * omega[j];
+                let g = nb.grad() * omega[j];
                 // ∇W ⊗ (x_j − x_i) = −∇W ⊗ r_ij.
                 e -= g * nb.rij.transpose();
-                c += omega[j] * nb.grad.norm();
+                c += omega[j] * nb.grad().norm();
                 sum += omega[j] * nb.w;
                 if grads {
                     sr += g * (rho[j] - rho[i]);
@@ -473,12 +473,20 @@ where
                     });
                 } else {
                     for nb in nl.fluid_neighbours(i) {
-                        add(self.exchange(omega, f, scratch, i, nb.j as usize, &nb.rij, &nb.grad));
+                        add(self.exchange(
+                            omega,
+                            f,
+                            scratch,
+                            i,
+                            nb.j as usize,
+                            &nb.rij,
+                            &nb.grad(),
+                        ));
                     }
                 }
                 for nb in nl.wall_neighbours(i) {
                     let (flux, vol) =
-                        self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad);
+                        self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad());
                     q -= flux.momentum;
                     ale += vol;
                 }

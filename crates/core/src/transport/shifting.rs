@@ -111,7 +111,7 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
                 } else {
                     ratio.powi(self.exponent)
                 };
-                nb.grad * (volume * (1.0 + self.r * power))
+                nb.grad() * (volume * (1.0 + self.r * power))
             };
             let mut sum = Vector::<D>::zeros();
             // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off
