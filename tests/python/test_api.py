@@ -164,16 +164,31 @@ def test_steering_setters():
 
 
 def test_last_step_names_the_limit_that_set_it():
-    """The geometric rule with the lattice constant (2.07 for Wendland C2 at h/Δx 1.33), then
-    the β term's limit 1.5 h/(C βU) once βU is large (docs/theory.md §2.6, §9.3)."""
+    """The geometric rule with the measured C (on a lattice the lattice value, 2.07 for
+    Wendland C2 at h/Δx 1.33; larger on a jittered set) or, with `geometric_constant =
+    "lattice"`, 2.07 whatever the set; then the β term's limit 1.5 h/(C βU) once βU is large
+    (docs/theory.md §2.6, §9.3)."""
     h, c_geom = 1.33 * 0.1, 2.07
     sim = sphale.Simulation(sphale.Case.from_dict(dict(BOX, scheme={"flux": "gamma"})))
     assert sim.last_step is None
     sim.step(1)
     s = sim.last_step
     assert s["limit"] == "rule" and s["dt"] == sim.dt
+    assert s["c_geom"] == pytest.approx(c_geom, rel=5e-3)
     assert s["dt"] == pytest.approx(0.3 * h / (c_geom * s["c_max"]), rel=5e-3)
     assert s["dt_positivity"] > s["dt"]
+    # A set jittered by 30 % Δx: the measured C grows and the step with it shrinks; the lattice
+    # rule ignores it.
+    lattice = sphale.Simulation(sphale.Case.from_dict(BOX)).positions
+    jittered = lattice + np.random.default_rng(7).uniform(-0.03, 0.03, lattice.shape)
+    for rule in ("measured", "lattice"):
+        case = dict(BOX, scheme={"flux": "gamma"}, time=dict(BOX["time"], geometric_constant=rule))
+        sim = sphale.Simulation(sphale.Case.from_dict(case).with_particles(jittered))
+        sim.step(1)
+        s = sim.last_step
+        assert s["c_geom"] > 1.05 * c_geom
+        used = s["c_geom"] if rule == "measured" else c_geom
+        assert s["dt"] == pytest.approx(0.3 * h / (used * s["c_max"]), rel=5e-3), rule
     case = dict(BOX, scheme={"flux": "gamma", "beta": 200.0})
     sim = sphale.Simulation(sphale.Case.from_dict(case))
     v = np.zeros((len(sim), 2))
