@@ -6,6 +6,7 @@
     python3 scripts/bench.py --quick --full dam_break_pysph   # ... but the whole dam-break ladder
     python3 scripts/bench.py --cases taylor_green,dam_break_pysph --no-peer
     python3 scripts/bench.py --plot-only           # redraw from OUT/bench.csv
+    python3 scripts/bench.py --scaling             # cost per particle-step and memory, 7k–1M
 
 Every point is one run in its own process (so its peak memory is its own), timed around the
 stepping alone: particles, steps, right-hand-side evaluations, wall seconds, particle-steps/s,
@@ -24,6 +25,11 @@ own examples on the same scenes at matched resolutions: `taylor_green` with EDAC
 scheme there, and `dam_break_2d` with WCSPH; the same error measures are taken from its output.
 Output in OUT (default target/bench): bench.csv, bench.md (the table) and one log-log PNG of
 error against wall time per case. The machine is shared: quote ratios from one run.
+
+--scaling times PySPH's dam-break scene at 6.8k, 24k, 0.2M and 1M particles on 1 and 2 threads:
+after two warm-up steps, 20 steps of each scheme; it writes scaling.csv and scaling.md with the
+cost per particle-step, the neighbour searches among those steps and the peak resident memory
+of the process (the Python interpreter and numpy included, about 40 MB).
 """
 
 import argparse
@@ -51,6 +57,11 @@ LADDER = {
     "rotating_patch": ([25, 50, 100], [25, 50]),  # L/Δx
     "dam_break_pysph": ([0.04, 0.02, 0.01], [0.04, 0.02]),  # Δx [m]
 }
+# Δx of the scaling runs on PySPH's scene (fluid particles 2 m² / Δx², walls besides).
+SCALING_DX = [0.02, 0.01, 0.0031, 0.0014]
+SCALING_STEPS = 20
+SCALING_FIELDS = ["scheme", "threads", "particles", "steps", "searches", "wall_s",
+                  "ns_per_particle_step", "peak_rss_mb", "bytes_per_particle"]
 FIELDS = [
     "case", "code", "scheme", "resolution", "particles", "steps", "evaluations",
     "wall_s", "particle_steps_per_s", "particle_evals_per_s", "pairs_per_s",
@@ -130,9 +141,29 @@ def run_sphale(name, flux, res, threads):
                 pair_evaluations=sim.pair_evaluations, wall_s=wall, error=error)
 
 
+def run_scaling(flux, dx, threads):
+    import sphale
+
+    sim = sphale.Simulation(sphale_case("dam_break_pysph", flux, dx), threads=threads)
+    n = len(sim)
+    for _ in range(2):
+        sim.step()
+    searches = sim.neighbour_searches
+    start = time.perf_counter()
+    for _ in range(SCALING_STEPS):
+        sim.step()
+    wall = time.perf_counter() - start
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
+    return dict(particles=n, steps=SCALING_STEPS, searches=sim.neighbour_searches - searches,
+                wall_s=wall, ns_per_particle_step=1e9 * wall / (n * SCALING_STEPS),
+                peak_rss_mb=rss / 2**20, bytes_per_particle=rss / n)
+
+
 def point(spec):
     """One point, run in this (child) process; returns its row."""
     name, code, scheme, res, threads = (spec[k] for k in ("case", "code", "scheme", "resolution", "threads"))
+    if name == "scaling":
+        return run_scaling(scheme, res, threads)
     if code == "sphale":
         out = run_sphale(name, scheme, res, threads)
     else:
@@ -196,6 +227,47 @@ def row(spec, out):
     return {k: r.get(k, "") for k in FIELDS}
 
 
+def child(spec):
+    """Runs one point in its own process (its peak memory is its own); None if it failed."""
+    proc = subprocess.run([sys.executable, __file__, "--point", json.dumps(spec)],
+                          capture_output=True, text=True)
+    line = [l for l in proc.stdout.splitlines() if l.startswith("POINT ")]
+    if proc.returncode != 0 or not line:
+        print(f"FAILED {spec}: {proc.stderr.strip().splitlines()[-1:]}", flush=True)
+        return None
+    return json.loads(line[0][6:])
+
+
+def scaling(out, header):
+    rows = []
+    for flux in FLUXES:
+        for dx in SCALING_DX:
+            for threads in (1, 2):
+                r = child(dict(case="scaling", code="sphale", scheme=flux, resolution=dx,
+                               threads=threads))
+                if r is None:
+                    continue
+                r = {"scheme": flux, "threads": threads, **r}
+                rows.append(r)
+                print(" ".join(f"{k}={fmt(r[k])}" for k in SCALING_FIELDS), flush=True)
+    with open(out / "scaling.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=SCALING_FIELDS)
+        w.writeheader()
+        w.writerows(rows)
+    with open(out / "scaling.md", "w") as f:
+        f.write(header + "\n\n| " + " | ".join(SCALING_FIELDS) + " |\n|" + "---|" * len(SCALING_FIELDS) + "\n")
+        for r in rows:
+            f.write("| " + " | ".join(fmt(r[k]) for k in SCALING_FIELDS) + " |\n")
+    print(f"wrote {out / 'scaling.csv'} and {out / 'scaling.md'}")
+
+
+def header(threads):
+    load = os.getloadavg()
+    return (f"Measured {time.strftime('%Y-%m-%d')} on {platform.node()} ({os.cpu_count()} cores, "
+            f"{threads} threads; load average at the end {load[0]:.2f}); "
+            f"`python3 scripts/bench.py {' '.join(sys.argv[1:])}`.")
+
+
 def fmt(v):
     if isinstance(v, float):
         return f"{v:.3g}" if abs(v) < 1e4 else f"{v:.3e}"
@@ -248,6 +320,7 @@ def main():
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--out", type=Path, default=ROOT / "target" / "bench")
     p.add_argument("--plot-only", action="store_true")
+    p.add_argument("--scaling", action="store_true", help="cost per particle-step and memory, 7k to 1M particles")
     p.add_argument("--point", help=argparse.SUPPRESS)
     a = p.parse_args()
     if a.point:
@@ -260,6 +333,9 @@ def main():
             rows = list(csv.DictReader(f))
         plot(rows, a.out)
         return
+    if a.scaling:
+        scaling(a.out, header("1 and 2"))
+        return
     cases = [c for c in a.cases.split(",") if c]
     unknown = [c for c in cases if c not in LADDER]
     if unknown:
@@ -267,24 +343,17 @@ def main():
     rows = []
     for spec in plan(cases, a.quick, a.full.split(","), not a.no_peer):
         spec["threads"] = a.threads
-        proc = subprocess.run([sys.executable, __file__, "--point", json.dumps(spec)],
-                              capture_output=True, text=True)
-        line = [l for l in proc.stdout.splitlines() if l.startswith("POINT ")]
-        if proc.returncode != 0 or not line:
-            print(f"FAILED {spec}: {proc.stderr.strip().splitlines()[-1:]}", flush=True)
+        out = child(spec)
+        if out is None:
             continue
-        r = row({k: v for k, v in spec.items() if k != "threads"}, json.loads(line[0][6:]))
+        r = row({k: v for k, v in spec.items() if k != "threads"}, out)
         rows.append(r)
         print(" ".join(f"{k}={fmt(r[k])}" for k in FIELDS), flush=True)
         with open(csv_path, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=FIELDS)
             w.writeheader()
             w.writerows(rows)
-    load = os.getloadavg()
-    header = (f"Measured {time.strftime('%Y-%m-%d')} on {platform.node()} ({os.cpu_count()} cores, "
-              f"{a.threads} threads; load average at the end {load[0]:.2f}); "
-              f"`python3 scripts/bench.py {' '.join(sys.argv[1:])}`.")
-    write_markdown(rows, a.out / "bench.md", header)
+    write_markdown(rows, a.out / "bench.md", header(a.threads))
     plot(rows, a.out)
     print(f"wrote {csv_path}, {a.out / 'bench.md'} and the plots in {a.out}")
 

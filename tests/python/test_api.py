@@ -200,6 +200,25 @@ def test_last_step_names_the_limit_that_set_it():
     assert s["dt"] == pytest.approx(1.5 * h / (c_geom * 200.0 * 0.5), rel=5e-3)
 
 
+def test_neighbour_search_is_renewed_once_particles_have_moved_half_the_skin():
+    """A uniform stream moves every particle by the same distance: the cell search runs at
+    the start and then once per 0.05 × 2h of travel (half a skin of 10 % of the support),
+    the other evaluations filter their neighbours from its candidates. Reordering the particles
+    by cell every 16 steps moves them between indices, which may cost a search more each time."""
+    h = 1.33 * 0.1
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    v = np.zeros((len(sim), 2))
+    v[:, 0] = 0.5
+    sim.velocity = v
+    for _ in range(60):
+        sim.step(1)
+    travelled = 0.5 * sim.time
+    expected = 1 + travelled / (0.05 * 2 * h)
+    assert expected > 3
+    assert expected - 1 <= sim.neighbour_searches <= expected + 1 + 60 // 16
+    assert sim.neighbour_searches < sim.evaluations / 4
+
+
 def test_run_calls_back_and_stops_when_asked():
     sim = sphale.Simulation(sphale.Case.from_dict(BOX))
     seen = []

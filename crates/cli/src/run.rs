@@ -222,10 +222,11 @@ fn summary<const D: usize>(
         .max(1e-300);
     let momentum_drift = (end.momentum - start.momentum).norm() / (start.mass * speed);
     eprintln!(
-        "done: t = {:.6e} in {} steps ({} evaluations), wall {:.2} s, {:.3e} particle-steps/s, {:.3e} pair interactions/s\n      mass drift {:.2e} (relative), momentum drift {:.2e} (relative to M·|v|max), energy {:.6e} → {:.6e}, ρ ∈ [{:.6}, {:.6}], wall bounces {}",
+        "done: t = {:.6e} in {} steps ({} evaluations, {} neighbour searches), wall {:.2} s, {:.3e} particle-steps/s, {:.3e} pair interactions/s\n      mass drift {:.2e} (relative), momentum drift {:.2e} (relative to M·|v|max), energy {:.6e} → {:.6e}, ρ ∈ [{:.6}, {:.6}], wall bounces {}",
         end.time,
         end.step,
         sim.evaluations(),
+        sim.neighbour_searches(),
         wall,
         end.step as f64 * n / wall.max(1e-9),
         sim.pair_evaluations() as f64 / wall.max(1e-9),

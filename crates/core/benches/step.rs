@@ -2,7 +2,9 @@
 //! particles with the walls; a wet, half-collapsed column after 400 steps), so that a regression
 //! in one of them shows: `cargo bench -p sphale-core --bench step [-- FILTER]`.
 //!
-//! - `neighbours/build`: the cell-list search with kernel values and gradients (one per stage);
+//! - `neighbours/search`: the cell-list search for the candidate lists, then the rows with
+//!   kernel values and gradients filtered from them (once every few steps);
+//! - `neighbours/build`: the rows filtered from kept candidates (every other stage);
 //! - `pair_flux/gamma`, `pair_flux/hllc`: on one thread, every fluid–fluid pair's flux with the
 //!   schemes' defaults, on the fields of the last stage (reconstruction included);
 //! - `step/gamma`, `step/hllc`: whole steps (one evaluation for γ-SPH-ALE, two for MUSCL-HLLC).
@@ -157,11 +159,18 @@ fn main() {
         let kernel = SmoothingKernel::<WendlandC2, 2>::new(sim.smoothing_length());
         let (x, fluid) = (&sim.particles.x, sim.particles.fluid_count());
         let mut list = NeighbourList::<2>::default();
-        bench.run("neighbours/build", x.len() as u64, "particles", || {
+        let build = |list: &mut NeighbourList<2>| {
             list.build(x, &sim.domain, kernel.support(), fluid, |r| {
                 (kernel.value(r), kernel.gradient_over_r(r))
             });
             black_box(list.pair_count());
+        };
+        bench.run("neighbours/search", x.len() as u64, "particles", || {
+            list.forget_candidates();
+            build(&mut list);
+        });
+        bench.run("neighbours/build", x.len() as u64, "particles", || {
+            build(&mut list)
         });
         let flux =
             GammaFlux::<VanLeer>::new(0.8, 0.8, GammaVariant::Pair, Transported::UpwindMuscl, 0.75);

@@ -355,6 +355,13 @@ impl PySimulation {
         with_simulation!(&self.sim, s => s.pair_evaluations())
     }
 
+    /// Cell searches for the neighbour candidates so far (fewer than the evaluations: between
+    /// two, each evaluation filters its neighbours from the candidates).
+    #[getter]
+    fn neighbour_searches(&self) -> u64 {
+        with_simulation!(&self.sim, s => s.neighbour_searches())
+    }
+
     /// Pressure on wall sensors at `points` ((M, d) array, on a wall surface): the normal
     /// force the walls took from the fluid in the last step per unit area, over a window of
     /// `radius` along the wall (default: the kernel support 2h); 0 on a dry wall.

@@ -1,4 +1,5 @@
-//! Cell-linked-list neighbour search over the kernel support, periodic in any axes.
+//! Cell-linked-list neighbour search over the kernel support, periodic in any axes, with
+//! Verlet-style candidate lists.
 //!
 //! Every particle keeps its own row of neighbours, each with the separation and the kernel
 //! value and gradient as seen from that particle. A pair therefore appears in both rows, with
@@ -6,8 +7,12 @@
 //! pass that visits particle i reads one contiguous row instead of jumping through a pair
 //! list. Rows are kept in chunks of consecutive particles that are filled in parallel and keep
 //! their storage between stages. For quantities computed once per pair ([`PairSlots`]), each
-//! fluid–fluid entry whose partner has the lower index also knows where the pair's entry in the
-//! partner's row is.
+//! fluid–fluid entry knows the pair's slot, kept with the lower-index particle's chunk.
+//!
+//! The cell search is the costly part (nine cells of candidates for about two and a half times
+//! fewer neighbours in 2D), while a particle moves a fiftieth of a spacing a step. So the search
+//! collects candidates within a radius a skin larger, and every stage filters its rows from
+//! them; a new search is made only once some particle has moved half the skin (Verlet 1967).
 //!
 //! Solid-wall particles sit after the fluid ones (indices ≥ `fluid`). Wall–wall pairs are never
 //! formed; a fluid particle's row lists its fluid neighbours first and its wall neighbours after,
@@ -42,19 +47,55 @@ impl<const D: usize> Neighbour<D> {
 /// enough that a chunk's row offsets and entries are long contiguous runs.
 const CHUNK: usize = 256;
 
+/// The skin of the candidate lists as a fraction of the search radius. Candidates are the
+/// particles within (1 + SKIN) × radius at the last cell search; they stay valid until some
+/// particle has moved half the skin, which after an impact is still several steps (a particle
+/// moves ≲ 0.02 Δx a step at the step rule's Courant number). A thicker skin searches less
+/// often but filters more candidates every stage.
+const SKIN: f64 = 0.1;
+
 /// The rows of `CHUNK` consecutive particles.
-#[derive(Debug, Default)]
-struct Rows<const D: usize> {
+#[derive(Debug)]
+struct Rows<T> {
     /// Row k of the chunk is `entries[start[k]..start[k + 1]]`.
     start: Vec<u32>,
     /// Its wall neighbours are `entries[wall[k]..start[k + 1]]`.
     wall: Vec<u32>,
-    entries: Vec<Neighbour<D>>,
+    entries: Vec<T>,
     /// A row's wall neighbours while it is searched.
-    walls: Vec<Neighbour<D>>,
+    walls: Vec<T>,
 }
 
-impl<const D: usize> Rows<D> {
+impl<T> Default for Rows<T> {
+    fn default() -> Self {
+        Self {
+            start: Vec::new(),
+            wall: Vec::new(),
+            entries: Vec::new(),
+            walls: Vec::new(),
+        }
+    }
+}
+
+impl<T> Rows<T> {
+    fn clear(&mut self) {
+        self.start.clear();
+        self.wall.clear();
+        self.entries.clear();
+        self.start.push(0);
+    }
+
+    /// Closes the row being filled: its fluid entries are in, `walls` are appended.
+    fn end_row(&mut self)
+    where
+        T: Copy,
+    {
+        self.wall.push(self.entries.len() as u32);
+        self.entries.extend_from_slice(&self.walls);
+        self.walls.clear();
+        self.start.push(self.entries.len() as u32);
+    }
+
     /// The fluid particles of chunk `c` (indices below `fluid`) with the entry range of their
     /// fluid neighbours.
     fn fluid_rows(
@@ -65,6 +106,45 @@ impl<const D: usize> Rows<D> {
         (0..self.start.len() - 1)
             .map(move |k| (c * CHUNK + k, self.start[k] as usize..self.wall[k] as usize))
             .take_while(move |&(i, _)| i < fluid)
+    }
+}
+
+/// Gives back a chunk vector's spare storage beyond a sixteenth of its length. Grown by
+/// doubling, the chunks' vectors would keep up to twice what they hold for the rest of the run
+/// (the rows are half the memory); trimmed, they grow again only if a sixteenth is not enough.
+fn trim<T>(v: &mut Vec<T>) {
+    let len = v.len();
+    if v.capacity() > len + len / 8 {
+        v.shrink_to(len + len / 16);
+    }
+}
+
+/// The candidate neighbours of every particle (indices within the skinned radius at the last
+/// cell search, laid out like the rows) and the positions of that search.
+#[derive(Debug, Default)]
+struct Candidates<const D: usize> {
+    rows: Vec<Rows<u32>>,
+    /// Per chunk and fluid–fluid candidate (i → j): the index of (j → i) in the entries of
+    /// j's chunk (the candidates are symmetric, as the search is).
+    back: Vec<Vec<u32>>,
+    x: Vec<Vector<D>>,
+    /// The search radius they serve (the candidates reach (1 + SKIN) times it).
+    radius: f64,
+    fluid: usize,
+}
+
+impl<const D: usize> Candidates<D> {
+    /// Whether every pair closer than `radius` in `x` is still a candidate: no particle has
+    /// moved more than half the skin since the search, so no pair has closed by more than the
+    /// skin.
+    fn cover(&self, x: &[Vector<D>], domain: &Domain<D>, radius: f64, fluid: usize) -> bool {
+        if x.len() != self.x.len() || fluid != self.fluid || radius != self.radius {
+            return false;
+        }
+        let limit = (0.5 * SKIN * radius).powi(2);
+        x.par_iter()
+            .zip(self.x.par_iter())
+            .all(|(now, then)| domain.minimum_image(now - then).norm_squared() <= limit)
     }
 }
 
@@ -230,16 +310,24 @@ impl<const D: usize> CellGrid<D> {
 /// Every particle's neighbours closer than the search radius, with kernel values.
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
-    rows: Vec<Rows<D>>,
-    /// Per chunk and entry (i → j) with j < i, both fluid: the index of the entry (j → i) in
-    /// the entries of j's chunk (unused elsewhere).
-    reverse: Vec<Vec<u32>>,
+    rows: Vec<Rows<Neighbour<D>>>,
+    /// Per chunk and fluid–fluid candidate (i → j) with j > i: the slot in this chunk's
+    /// [`PairSlots`] of the pair if it is a neighbour now (the count of such pairs before it).
+    rank: Vec<Vec<u32>>,
+    /// Per chunk and fluid–fluid entry (i → j): the pair's slot, in this chunk's slots if
+    /// j > i, else in j's chunk's.
+    slot: Vec<Vec<u32>>,
+    /// Per chunk, the number of its pairs (i → j, both fluid, j > i): the length of its
+    /// [`PairSlots`].
+    pairs: Vec<usize>,
     len: usize,
+    candidates: Candidates<D>,
     grid: CellGrid<D>,
+    searches: u64,
 }
 
-/// A value per fluid–fluid pair, stored at the pair's entry in the row of its lower-index
-/// particle, laid out like the neighbour rows so that it is filled in parallel by chunk.
+/// A value per fluid–fluid pair, stored with the chunk of its lower-index particle in the
+/// order of that particle's row, so that it is filled in parallel by chunk.
 #[derive(Debug, Default)]
 pub struct PairSlots<T> {
     chunks: Vec<Vec<T>>,
@@ -249,7 +337,9 @@ impl<const D: usize> NeighbourList<D> {
     /// Finds, for every particle, the neighbours at distance < `radius` (a wall particle lists
     /// fluid neighbours only; particles from index `fluid` on are walls), with
     /// `kernel(r)` = (W(r), (1/r) dW/dr). Along periodic axes the domain must hold at least
-    /// [`MIN_PERIODIC_CELLS`] cells (checked when the case is loaded).
+    /// [`MIN_PERIODIC_CELLS`] cells (checked when the case is loaded). The neighbours are
+    /// filtered from the candidate lists, which a cell search renews only when some particle
+    /// has moved half their skin (the count of searches is [`NeighbourList::searches`]).
     pub fn build(
         &mut self,
         x: &[Vector<D>],
@@ -260,84 +350,167 @@ impl<const D: usize> NeighbourList<D> {
     ) {
         let n = x.len();
         self.len = n;
-        self.grid.build(x, domain, radius);
-        let grid = &self.grid;
+        if !self.candidates.cover(x, domain, radius, fluid) {
+            self.search(x, domain, radius, fluid);
+        }
         let r2 = radius * radius;
-        self.rows.resize_with(n.div_ceil(CHUNK), Rows::default);
-        self.rows.par_iter_mut().enumerate().for_each(|(c, rows)| {
-            let Rows {
-                start,
-                wall,
-                entries,
-                walls,
-            } = rows;
-            start.clear();
-            wall.clear();
-            entries.clear();
-            start.push(0);
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let xi = x[i];
-                // A wall particle's row holds fluid neighbours only.
-                let last = if i < fluid { n } else { fluid };
-                walls.clear();
-                grid.for_each_adjacent(&grid.cell_coords(&xi), &domain.periodic, |cell| {
-                    for &j in grid.particles_in(cell) {
+        let chunks = n.div_ceil(CHUNK);
+        self.rows.resize_with(chunks, Rows::default);
+        self.rank.resize_with(chunks, Vec::new);
+        self.slot.resize_with(chunks, Vec::new);
+        self.pairs.resize(chunks, 0);
+        let near = &self.candidates;
+        // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept, a
+        // lower one first notes where its pair's candidate sits in the partner's chunk.
+        (
+            &mut self.rows,
+            &mut self.rank,
+            &mut self.slot,
+            &mut self.pairs,
+        )
+            .into_par_iter()
+            .zip(near.rows.par_iter().zip(near.back.par_iter()))
+            .enumerate()
+            .for_each(|(c, ((rows, rank, slot, pairs), (cand, back)))| {
+                rows.clear();
+                rank.clear();
+                rank.resize(cand.entries.len(), u32::MAX);
+                slot.clear();
+                let mut own = 0;
+                for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
+                    let xi = x[i];
+                    let (from, wall, to) = (
+                        cand.start[k] as usize,
+                        cand.wall[k] as usize,
+                        cand.start[k + 1] as usize,
+                    );
+                    for e in from..to {
+                        let j = cand.entries[e];
                         let ju = j as usize;
-                        if ju == i || ju >= last {
-                            continue;
-                        }
                         let rij = domain.minimum_image(xi - x[ju]);
                         let d2 = rij.norm_squared();
-                        if d2 < r2 {
-                            let (w, dw) = kernel(d2.sqrt());
-                            let nb = Neighbour { rij, dw, w, j };
-                            if ju < fluid {
-                                entries.push(nb);
-                            } else {
-                                walls.push(nb);
-                            }
+                        if d2 >= r2 {
+                            continue;
                         }
+                        let (w, dw) = kernel(d2.sqrt());
+                        let nb = Neighbour { rij, dw, w, j };
+                        if e >= wall {
+                            rows.walls.push(nb);
+                            continue;
+                        }
+                        rows.entries.push(nb);
+                        slot.push(if i >= fluid {
+                            u32::MAX
+                        } else if ju > i {
+                            rank[e] = own;
+                            own += 1;
+                            own - 1
+                        } else {
+                            back[e]
+                        });
                     }
-                });
-                wall.push(entries.len() as u32);
-                entries.extend_from_slice(walls);
-                start.push(entries.len() as u32);
-            }
-        });
-        self.index_reverse(fluid);
-    }
-
-    /// Finds, for each fluid–fluid entry (i → j) with j < i, the entry (j → i) in j's row.
-    fn index_reverse(&mut self, fluid: usize) {
-        self.reverse.resize_with(self.rows.len(), Vec::new);
-        let rows = &self.rows;
-        self.reverse
+                    rows.end_row();
+                    slot.resize(rows.entries.len(), u32::MAX);
+                }
+                *pairs = own as usize;
+                trim(&mut rows.entries);
+                trim(slot);
+            });
+        // A lower entry's slot is the rank its pair got in the partner's chunk.
+        let (rows, rank) = (&self.rows, &self.rank);
+        self.slot
             .par_iter_mut()
             .zip(rows.par_iter())
             .enumerate()
-            .for_each(|(c, (reverse, chunk))| {
-                reverse.clear();
-                reverse.resize(chunk.entries.len(), u32::MAX);
+            .for_each(|(c, (slot, chunk))| {
                 for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for (slot, nb) in reverse[row.clone()].iter_mut().zip(&chunk.entries[row]) {
+                    for (s, nb) in slot[row.clone()].iter_mut().zip(&chunk.entries[row]) {
                         let j = nb.j as usize;
                         if j < i {
-                            let (other, m) = (&rows[j / CHUNK], j % CHUNK);
-                            let start = other.start[m] as usize;
-                            let found = other.entries[start..other.wall[m] as usize]
-                                .iter()
-                                .position(|back| back.j as usize == i)
-                                .expect("a pair is in both rows");
-                            *slot = (start + found) as u32;
+                            *s = rank[j / CHUNK][*s as usize];
                         }
                     }
                 }
             });
     }
 
+    /// The cell search for the candidate lists: every j within (1 + SKIN) `radius` of i.
+    fn search(&mut self, x: &[Vector<D>], domain: &Domain<D>, radius: f64, fluid: usize) {
+        let n = x.len();
+        let reach = (1.0 + SKIN) * radius;
+        self.grid.build(x, domain, reach);
+        self.searches += 1;
+        let grid = &self.grid;
+        let r2 = reach * reach;
+        let candidates = &mut self.candidates;
+        candidates
+            .rows
+            .resize_with(n.div_ceil(CHUNK), Rows::default);
+        candidates
+            .rows
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, rows)| {
+                rows.clear();
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let xi = x[i];
+                    // A wall particle's row holds fluid neighbours only.
+                    let last = if i < fluid { n } else { fluid };
+                    grid.for_each_adjacent(&grid.cell_coords(&xi), &domain.periodic, |cell| {
+                        for &j in grid.particles_in(cell) {
+                            let ju = j as usize;
+                            if ju == i || ju >= last {
+                                continue;
+                            }
+                            if domain.minimum_image(xi - x[ju]).norm_squared() < r2 {
+                                if ju < fluid {
+                                    rows.entries.push(j);
+                                } else {
+                                    rows.walls.push(j);
+                                }
+                            }
+                        }
+                    });
+                    // By index: the stages then read x in memory order (particles are kept in
+                    // cell order), and a pair's back entry is found by bisection.
+                    let row = *rows.start.last().expect("rows start at 0") as usize;
+                    rows.entries[row..].sort_unstable();
+                    rows.walls.sort_unstable();
+                    rows.end_row();
+                }
+                trim(&mut rows.entries);
+            });
+        // Where each fluid–fluid candidate's pair sits in the partner's row: found once per
+        // cell search, so that every stage finds a pair's slot directly.
+        candidates.back.resize_with(candidates.rows.len(), Vec::new);
+        let rows = &candidates.rows;
+        candidates
+            .back
+            .par_iter_mut()
+            .zip(rows.par_iter())
+            .enumerate()
+            .for_each(|(c, (back, chunk))| {
+                back.clear();
+                back.resize(chunk.entries.len(), u32::MAX);
+                for (i, row) in chunk.fluid_rows(c, fluid) {
+                    for (b, &j) in back[row.clone()].iter_mut().zip(&chunk.entries[row]) {
+                        let (other, m) = (&rows[j as usize / CHUNK], j as usize % CHUNK);
+                        let start = other.start[m] as usize;
+                        let found = other.entries[start..other.wall[m] as usize]
+                            .binary_search(&(i as u32))
+                            .expect("a candidate pair is in both rows");
+                        *b = (start + found) as u32;
+                    }
+                }
+            });
+        candidates.x.clear();
+        candidates.x.extend_from_slice(x);
+        (candidates.radius, candidates.fluid) = (radius, fluid);
+    }
+
     /// Computes `value(i, nb)` once per fluid–fluid pair, from the row of its lower-index
     /// particle i (entries with j > i), into `slots`.
-    pub fn fill_pairs<T: Copy + Default + Send + Sync>(
+    pub fn fill_pairs<T: Copy + Send + Sync>(
         &self,
         fluid: usize,
         slots: &mut PairSlots<T>,
@@ -351,11 +524,11 @@ impl<const D: usize> NeighbourList<D> {
             .enumerate()
             .for_each(|(c, (out, chunk))| {
                 out.clear();
-                out.resize(chunk.entries.len(), T::default());
+                out.reserve(self.pairs[c] + self.pairs[c] / 16);
                 for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for (slot, nb) in out[row.clone()].iter_mut().zip(&chunk.entries[row]) {
+                    for nb in &chunk.entries[row] {
                         if nb.j as usize > i {
-                            *slot = value(i, nb);
+                            out.push(value(i, nb));
                         }
                     }
                 }
@@ -375,20 +548,27 @@ impl<const D: usize> NeighbourList<D> {
         let (c, k) = (i / CHUNK, i % CHUNK);
         let chunk = &self.rows[c];
         let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-        let (own, reverse) = (&slots.chunks[c], &self.reverse[c]);
-        for e in from..to {
-            let nb = &chunk.entries[e];
+        for (nb, &slot) in chunk.entries[from..to].iter().zip(&self.slot[c][from..to]) {
             let j = nb.j as usize;
-            if j > i {
-                f(nb, own[e], true);
-            } else {
-                f(nb, slots.chunks[j / CHUNK][reverse[e] as usize], false);
-            }
+            let lower = j > i;
+            let owner = if lower { c } else { j / CHUNK };
+            f(nb, slots.chunks[owner][slot as usize], lower);
         }
     }
 
+    /// Makes the next [`NeighbourList::build`] search afresh, as if no candidates were kept
+    /// (the rows' order, and so the order of every sum over them, follows the last search).
+    pub fn forget_candidates(&mut self) {
+        self.candidates.x.clear();
+    }
+
+    /// How many cell searches have renewed the candidate lists so far.
+    pub fn searches(&self) -> u64 {
+        self.searches
+    }
+
     #[inline]
-    fn row(&self, i: usize) -> (&Rows<D>, usize) {
+    fn row(&self, i: usize) -> (&Rows<Neighbour<D>>, usize) {
         (&self.rows[i / CHUNK], i % CHUNK)
     }
 
@@ -493,7 +673,18 @@ mod tests {
             .collect();
         let mut list = NeighbourList::<D>::default();
         list.build(&x, &domain, radius, fluid, kernel);
-        let expected = brute_force(&x, &domain, radius, fluid);
+        verify(&list, &x, &domain, radius, fluid);
+    }
+
+    /// The list against brute force: every row complete, kernel values and the pair slots.
+    fn verify<const D: usize>(
+        list: &NeighbourList<D>,
+        x: &[Vector<D>],
+        domain: &Domain<D>,
+        radius: f64,
+        fluid: usize,
+    ) {
+        let expected = brute_force(x, domain, radius, fluid);
         assert_eq!(list.len(), x.len());
         let mut total = 0;
         for (i, want) in expected.iter().enumerate() {
@@ -557,6 +748,53 @@ mod tests {
         fn matches_brute_force_3d(coords in prop::collection::vec(0.0f64..1.0, 3..1500), px: bool, py: bool, pz: bool, radius in 0.08f64..0.4) {
             let coords = coords[..coords.len() / 3 * 3].to_vec();
             check::<3>(coords, [px, py, pz], radius);
+        }
+    }
+
+    /// Particles moved step by step, by a random fraction of the skin or past it: the rows
+    /// stay exact, and the cell search is redone exactly when some particle has moved more
+    /// than half the skin since the last one.
+    fn check_moves(coords: Vec<f64>, dirs: Vec<f64>, steps: Vec<f64>, px: bool, radius: f64) {
+        let domain = Domain::<2> {
+            min: Vector::<2>::zeros(),
+            max: Vector::<2>::repeat(1.0),
+            periodic: [px, false],
+        };
+        let mut x: Vec<Vector<2>> = coords
+            .chunks_exact(2)
+            .map(Vector::<2>::from_column_slice)
+            .collect();
+        let fluid = x.len() - x.len() / 5;
+        let mut list = NeighbourList::<2>::default();
+        list.build(&x, &domain, radius, fluid, kernel);
+        let (mut searched, mut searches) = (x.clone(), 1);
+        let limit = (0.5 * SKIN * radius).powi(2);
+        for (s, &size) in steps.iter().enumerate() {
+            for (k, xk) in x.iter_mut().enumerate() {
+                for d in 0..2 {
+                    let dir = dirs[(2 * k + d + 7 * s) % dirs.len()];
+                    xk[d] = (xk[d] + dir * size * radius).rem_euclid(1.0);
+                }
+            }
+            let far = x
+                .iter()
+                .zip(&searched)
+                .any(|(now, then)| domain.minimum_image(now - then).norm_squared() > limit);
+            if far {
+                (searched, searches) = (x.clone(), searches + 1);
+            }
+            list.build(&x, &domain, radius, fluid, kernel);
+            assert_eq!(list.searches(), searches, "step {s}");
+            verify(&list, &x, &domain, radius, fluid);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn moved_particles_keep_exact_rows(coords in prop::collection::vec(0.0f64..1.0, 10..1000), dirs in prop::collection::vec(-1.0f64..1.0, 1..64), steps in prop::collection::vec(0.0f64..0.03, 1..8), px: bool, radius in 0.05f64..0.3) {
+            let coords = coords[..coords.len() / 2 * 2].to_vec();
+            check_moves(coords, dirs, steps, px, radius);
         }
     }
 

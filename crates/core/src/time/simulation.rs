@@ -275,6 +275,12 @@ impl<const D: usize> Simulation<D> {
         self.pair_evaluations
     }
 
+    /// Cell searches for the neighbour candidates so far: between two, every evaluation
+    /// filters its neighbours from the candidates (their skin spares a search per stage).
+    pub fn neighbour_searches(&self) -> u64 {
+        self.engine.workspace().neighbours.searches()
+    }
+
     /// The transport-velocity model's name.
     pub fn transport_name(&self) -> &'static str {
         self.transport.name()

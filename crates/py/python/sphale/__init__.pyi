@@ -112,6 +112,9 @@ class Simulation:
     @property
     def pair_evaluations(self) -> int:
         """Neighbour pairs visited so far, summed over the evaluations."""
+    @property
+    def neighbour_searches(self) -> int:
+        """Cell searches for the neighbour candidates so far (fewer than the evaluations)."""
     def write(self, path: _Path) -> None:
         """Appends the current state to an HDF5 file in the CLI's layout (created on first write)."""
 
