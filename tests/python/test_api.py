@@ -201,22 +201,28 @@ def test_last_step_names_the_limit_that_set_it():
 
 
 def test_neighbour_search_is_renewed_once_particles_have_moved_half_the_skin():
-    """A uniform stream moves every particle by the same distance: the cell search runs at
-    the start and then once per 0.05 × 2h of travel (half a skin of 10 % of the support),
-    the other evaluations filter their neighbours from its candidates. Reordering the particles
-    by cell every 16 steps moves them between indices, which may cost a search more each time."""
+    """A uniform stream: the cell search runs at the first step and then exactly at the steps
+    that begin with some particle more than half the skin (0.05 × 2h) from where the last
+    search saw it; the other evaluations filter their neighbours from its candidates. Fifteen
+    forward-Euler steps, one evaluation each, before the first reordering by cell (step 16)."""
     h = 1.33 * 0.1
-    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    limit = 0.05 * 2 * h
+    case = dict(BOX, scheme={"flux": "gamma"}, time=dict(BOX["time"], integrator="euler"))
+    sim = sphale.Simulation(sphale.Case.from_dict(case))
     v = np.zeros((len(sim), 2))
-    v[:, 0] = 0.5
+    v[:, 0] = 2.0
     sim.velocity = v
-    for _ in range(60):
+    searched, expected, renewed = None, 0, 0
+    for _ in range(15):
+        x = sim.positions
+        # Displacements in the periodic unit box, by the minimum image.
+        if searched is None or ((((x - searched + 0.5) % 1.0 - 0.5) ** 2).sum(axis=1) > limit**2).any():
+            searched, expected = x, expected + 1
         sim.step(1)
-    travelled = 0.5 * sim.time
-    expected = 1 + travelled / (0.05 * 2 * h)
-    assert expected > 3
-    assert expected - 1 <= sim.neighbour_searches <= expected + 1 + 60 // 16
-    assert sim.neighbour_searches < sim.evaluations / 4
+        assert sim.neighbour_searches == expected, sim.steps
+        renewed = expected
+    assert sim.evaluations == 15
+    assert 3 <= renewed < 8
 
 
 def test_run_calls_back_and_stops_when_asked():
