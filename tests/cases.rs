@@ -1,5 +1,5 @@
 //! Every case file in `cases/` is valid, builds, and takes its first steps: mass conserved to
-//! round-off, every particle state finite. A new case file is covered without editing this test;
+//! round-off (with two fluids, each fluid's), every particle state finite. A new case file is covered without editing this test;
 //! its physics is validated by the case's own test file.
 
 mod common;
@@ -20,6 +20,13 @@ fn first_steps<const D: usize>(name: &str, sim: &mut Simulation<D>) {
     assert_eq!(end.step, STEPS as u64, "{name}");
     let drift = (end.mass - start.mass).abs() / start.mass;
     assert!(drift <= 1e-13, "{name}: mass drift {drift:e}");
+    if let (Some(m1), Some(m1_start)) = (end.first_fluid_mass, start.first_fluid_mass) {
+        let drift = (m1 - m1_start).abs() / m1_start;
+        assert!(
+            drift <= 1e-13,
+            "{name}: first material's mass drift {drift:e}"
+        );
+    }
     assert!(end.energy.is_finite() && end.kinetic.is_finite(), "{name}");
     assert!(end.rho_min > 0.0 && end.rho_max.is_finite(), "{name}");
 }

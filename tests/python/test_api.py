@@ -322,3 +322,34 @@ def test_ctrl_c_interrupts_a_long_run_cleanly():
     assert np.isfinite(sim.positions).all() and (sim.density > 0).all()
     sim.step(2)
     assert sim.time > t, "the simulation goes on after the interrupt"
+
+
+def test_two_fluids_expose_mass_and_volume_fractions(tmp_path):
+    """A box of two materials: Y is 1 in the first and 0 in the second, α follows, the fluid
+    masses hold over steps, and the output file carries both fields; one fluid gives None."""
+    spec = dict(BOX)
+    spec.pop("eos")
+    spec["material"] = [
+        {"name": "heavy", "eos": {"type": "tait", "rho0": 1000.0, "c0": 10.0}},
+        {"name": "light", "eos": {"type": "linear", "rho0": 1.0, "c0": 20.0}},
+    ]
+    spec["fluid"] = [{
+        "min": [0.0, 0.0], "max": [1.0, 1.0], "material": "heavy",
+        "region": [{"min": [0.0, 0.5], "max": [1.0, 1.0], "material": "light"}],
+    }]
+    sim = sphale.Simulation(sphale.Case.from_dict(spec), threads=1)
+    y, alpha = sim.mass_fraction, sim.volume_fraction
+    upper = sim.positions[:, 1] > 0.5
+    assert np.array_equal(y, np.where(upper, 0.0, 1.0))
+    assert np.array_equal(alpha, y)
+    heavy = np.sum(sim.mass * y)
+    sim.step(5)
+    assert abs(np.sum(sim.mass * sim.mass_fraction) - heavy) <= 1e-12 * heavy
+    assert ((sim.mass_fraction >= 0.0) & (sim.mass_fraction <= 1.0)).all()
+    sim.write(tmp_path / "two.h5")
+    frame = sphale.read(tmp_path / "two.h5")[-1]
+    assert np.array_equal(frame["y"], sim.mass_fraction)
+    assert np.allclose(frame["alpha"], sim.volume_fraction)
+    assert "first_fluid_mass" in sphale.read(tmp_path / "two.h5").diagnostics()
+    one = sphale.Simulation(sphale.Case.from_dict(BOX), threads=1)
+    assert one.mass_fraction is None and one.volume_fraction is None

@@ -55,7 +55,7 @@ impl PyResults {
     }
 
     /// Output `k` (negative counts from the end) as a dict of numpy arrays: time, step, x,
-    /// v, rho, p, omega, m, id, kind.
+    /// v, rho, p, omega, m, id, kind (two-fluid runs: also y and alpha).
     fn __getitem__<'py>(&self, py: Python<'py>, k: isize) -> PyResult<Bound<'py, PyDict>> {
         let n = self.file.frames.len() as isize;
         let index = if k < 0 { k + n } else { k };
@@ -78,6 +78,10 @@ impl PyResults {
         out.set_item("m", PyArray1::from_vec(py, f.m))?;
         out.set_item("id", PyArray1::from_vec(py, f.id))?;
         out.set_item("kind", PyArray1::from_vec(py, f.kind))?;
+        if let (Some(y), Some(alpha)) = (f.y, f.alpha) {
+            out.set_item("y", PyArray1::from_vec(py, y))?;
+            out.set_item("alpha", PyArray1::from_vec(py, alpha))?;
+        }
         Ok(out)
     }
 

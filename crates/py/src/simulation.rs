@@ -265,6 +265,27 @@ impl PySimulation {
         PyArray1::from_vec(py, p)
     }
 
+    /// Mass fractions Y of the first ``[[material]]``, (N,) float64, in ascending id; None for
+    /// a one-fluid case.
+    #[getter]
+    fn mass_fraction<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        with_simulation!(&self.sim, s => {
+            (!s.particles.y.is_empty()).then(|| PyArray1::from_vec(py, by_id(s, |i| s.particles.y[i])))
+        })
+    }
+
+    /// Volume fractions α of the first ``[[material]]`` (pressure equilibrium), (N,) float64,
+    /// in ascending id; None for a one-fluid case.
+    #[getter]
+    fn volume_fraction<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        with_simulation!(&self.sim, s => {
+            s.is_mixture().then(|| {
+                let alpha = s.volume_fraction();
+                PyArray1::from_vec(py, by_id(s, |i| alpha[i]))
+            })
+        })
+    }
+
     /// Volumes (weights) ω, (N,) float64, in ascending id.
     #[getter]
     fn volume<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

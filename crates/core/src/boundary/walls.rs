@@ -44,7 +44,7 @@
 
 use crate::boundary::mirror::{Ghost, MirrorPlane, ghosts};
 use crate::particles::neighbours::NeighbourList;
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 use crate::time::integrators::State;
 use crate::{Matrix, Vector};
@@ -256,8 +256,10 @@ impl<const D: usize> Walls<D> {
     }
 
     /// Sets ρ, p, c and the mirrored velocity of every wall particle from its fluid neighbours
-    /// (the EOS of the fluid particles must already be evaluated).
-    pub fn extrapolate<E: EquationOfState>(
+    /// (the EOS of the fluid particles must already be evaluated); with two fluids the wall
+    /// takes the Shepard mean of its neighbours' mass fraction and the density of that
+    /// composition at the extrapolated pressure.
+    pub fn extrapolate<E: Material>(
         &self,
         eos: &E,
         nl: &NeighbourList<D>,
@@ -271,48 +273,75 @@ impl<const D: usize> Walls<D> {
             return;
         }
         let g = gravity.unwrap_or_else(Vector::<D>::zeros);
-        let rho0 = eos.reference_density();
         let dummies = first + self.slip.len();
-        let state: Vec<(f64, Vector<D>)> = (first..dummies)
+        // (ρ, ṽ, Y, the pressure extrapolated from each fluid alone) of each wall particle.
+        let state: Vec<(f64, Vector<D>, f64, [f64; 2])> = (first..dummies)
             .into_par_iter()
             .map(|w| {
-                let (mut sw, mut sp, mut sv) = (0.0, 0.0, Vector::<D>::zeros());
+                let (mut sw, mut sp, mut sv, mut sy) = (0.0, 0.0, Vector::<D>::zeros(), 0.0);
+                let (mut by_fluid, mut weights) = ([0.0; 2], [0.0; 2]);
                 // A wall particle's row lists its fluid neighbours, rij = x_w − x_f.
                 for nb in nl.neighbours(w) {
                     let j = nb.j as usize;
+                    let pj = f.p[j] + f.rho[j] * g.dot(&nb.rij);
                     sw += nb.w;
-                    sp += nb.w * (f.p[j] + f.rho[j] * g.dot(&nb.rij));
+                    sp += nb.w * pj;
                     sv += f.v[j] * nb.w;
+                    if E::MIXTURE {
+                        sy += nb.w * f.y[j];
+                        let share = [nb.w * f.alpha[j], nb.w * (1.0 - f.alpha[j])];
+                        for k in 0..2 {
+                            weights[k] += share[k];
+                            by_fluid[k] += share[k] * pj;
+                        }
+                    }
                 }
                 if sw == 0.0 {
-                    return (rho0, Vector::<D>::zeros());
+                    let p0 = eos.state(eos.rest_density(1.0), 1.0).p;
+                    return (eos.rest_density(1.0), Vector::<D>::zeros(), 1.0, [p0; 2]);
                 }
-                let rho = eos.density((sp / sw).max(self.p_floor)).unwrap_or(rho0);
+                let p = (sp / sw).max(self.p_floor);
+                let y = if E::MIXTURE { sy / sw } else { 1.0 };
+                let rho = eos.density_at(p, y).unwrap_or_else(|| eos.rest_density(y));
                 let v_bar = sv / sw;
                 let k = w - first;
                 let v = match self.slip[k] {
                     Slip::NoSlip => -v_bar,
                     Slip::Free => self.mirror(w, &v_bar),
                 };
-                (rho, v)
+                // A fluid absent from the wall's neighbourhood takes the other's pressure.
+                let own = |k: usize| {
+                    if weights[k] > 0.0 {
+                        (by_fluid[k] / weights[k]).max(self.p_floor)
+                    } else {
+                        p
+                    }
+                };
+                (rho, v, y, [own(0), own(1)])
             })
             .collect();
         // A ghost continues its source's pressure hydrostatically to where it stands.
-        let mirrored: Vec<(f64, Vector<D>)> = self
+        let mirrored: Vec<(f64, Vector<D>, f64, [f64; 2])> = self
             .ghosts
             .par_iter()
             .map(|ghost| {
                 let s = ghost.source as usize;
-                let p = f.p[s] + f.rho[s] * g.dot(&ghost.offset);
-                let rho = eos.density(p.max(self.p_floor)).unwrap_or(rho0);
-                (rho, ghost.velocity * f.v[s])
+                let p = (f.p[s] + f.rho[s] * g.dot(&ghost.offset)).max(self.p_floor);
+                let y = f.mass_fraction::<E>(s);
+                let rho = eos.density_at(p, y).unwrap_or_else(|| eos.rest_density(y));
+                (rho, ghost.velocity * f.v[s], y, [p; 2])
             })
             .collect();
-        for (k, (rho, v)) in state.into_iter().chain(mirrored).enumerate() {
+        f.wall_pressures.clear();
+        for (k, (rho, v, y, own)) in state.into_iter().chain(mirrored).enumerate() {
             let w = first + k;
             f.rho[w] = rho;
-            (f.p[w], f.c[w]) = eos.pressure_and_sound_speed(rho);
+            (f.p[w], f.c[w]) = eos.state(rho, y).pair();
             f.v[w] = v;
+            if E::MIXTURE {
+                f.y[w] = y;
+                f.wall_pressures.push(own);
+            }
         }
         f.wall_normal.clear();
         f.wall_normal
@@ -336,10 +365,19 @@ impl<const D: usize> Walls<D> {
 
     /// The pressure p* a fluid particle i and a wall particle w exchange (see the module
     /// notes; docs/theory.md (7.6)).
+    /// With two fluids the wall's pressure is the one extrapolated from i's own fluid (for a
+    /// mixed particle, weighted by its α).
     #[inline]
-    pub fn pressure(&self, f: &Fields<D>, i: usize, w: usize) -> f64 {
+    pub fn pressure<E: Material>(&self, f: &Fields<D>, i: usize, w: usize) -> f64 {
         let approach = -f.v[i].dot(&self.normal[w - self.first]);
-        (0.5 * (f.p[i] + f.p[w]) + f.rho[i] * f.c[i] * approach).max(self.p_floor)
+        let p_wall = if E::MIXTURE {
+            let [p1, p2] = f.wall_pressures[w - self.first];
+            let alpha = f.alpha[i];
+            alpha * p1 + (1.0 - alpha) * p2
+        } else {
+            f.p[w]
+        };
+        (0.5 * (f.p[i] + p_wall) + f.rho[i] * f.c[i] * approach).max(self.p_floor)
     }
 }
 
@@ -406,6 +444,7 @@ mod tests {
             omega: vec![1.0; 4],
             mass: vec![1.0; 4],
             momentum: momentum.clone(),
+            partial: Vec::new(),
         };
         assert_eq!(walls.contain(&mut state), 2);
         assert!((state.x[0] - v(0.3, 0.01)).norm() < 1e-15);

@@ -4,8 +4,8 @@
 use super::profiles::{hydrostatic_density, rotating_patch_pressure, taylor_green};
 use super::spec::{
     CaseSpec, EosSpec, FluidSpec, FluxKind, GammaVariantKind, GeometricConstantKind,
-    IntegratorKind, KernelKind, LimiterKind, ProfileSpec, ReconstructionKind, ShiftWeightKind,
-    StepRuleKind, TransportKind, TransportedKind, WallSpec,
+    IntegratorKind, KernelKind, LimiterKind, MaterialSpec, ProfileSpec, ReconstructionKind,
+    ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind, WallSpec,
 };
 use super::wall_lattice::{mirror_planes, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
@@ -19,7 +19,8 @@ use crate::operators::kernel::{
 use crate::operators::renormalisation::lattice_surface_lambdas;
 use crate::operators::renormalisation::{Plain, Symmetric};
 use crate::particles::{ParticleKind, Particles};
-use crate::physics::eos::{EquationOfState, IdealGas, Linear, Tait};
+use crate::physics::eos::{Eos, EquationOfState, IdealGas, Linear, Tait};
+use crate::physics::mixture::{Material, Mixture};
 use crate::physics::viscosity::Viscosity;
 use crate::scheme::{FluidScheme, Physics};
 use crate::time::integrators::Integrator;
@@ -66,27 +67,106 @@ fn with_dimension<const D: usize>(
     case: &Case,
     threads: Option<usize>,
 ) -> Result<Simulation<D>, CaseError> {
-    match case.spec.eos {
+    let s = &case.spec;
+    match (&s.eos, s.material.as_slice()) {
+        (Some(eos), _) | (None, [MaterialSpec { eos, .. }]) => match *eos {
+            EosSpec::Tait {
+                rho0,
+                c0,
+                gamma,
+                background_pressure,
+            } => with_eos::<D, _>(
+                case,
+                Tait::new(rho0, c0, gamma, background_pressure),
+                threads,
+            ),
+            EosSpec::Linear { rho0, c0, p0 } => {
+                with_eos::<D, _>(case, Linear::new(rho0, c0, p0), threads)
+            }
+            EosSpec::IdealGas { rho0, p0, gamma } => {
+                with_eos::<D, _>(case, IdealGas::new(rho0, p0, gamma), threads)
+            }
+        },
+        (None, [first, second]) => with_eos::<D, _>(
+            case,
+            Mixture {
+                first: law(&first.eos),
+                second: law(&second.eos),
+            },
+            threads,
+        ),
+        _ => unreachable!("validated: [eos] or one or two [[material]] tables"),
+    }
+}
+
+/// The law of a material of a two-fluid case, chosen at run time.
+fn law(spec: &EosSpec) -> Eos {
+    match *spec {
         EosSpec::Tait {
             rho0,
             c0,
             gamma,
             background_pressure,
-        } => with_eos::<D, _>(
-            case,
-            Tait::new(rho0, c0, gamma, background_pressure),
-            threads,
-        ),
-        EosSpec::Linear { rho0, c0, p0 } => {
-            with_eos::<D, _>(case, Linear::new(rho0, c0, p0), threads)
-        }
-        EosSpec::IdealGas { rho0, p0, gamma } => {
-            with_eos::<D, _>(case, IdealGas::new(rho0, p0, gamma), threads)
+        } => Eos::Tait(Tait::new(rho0, c0, gamma, background_pressure)),
+        EosSpec::Linear { rho0, c0, p0 } => Eos::Linear(Linear::new(rho0, c0, p0)),
+        EosSpec::IdealGas { rho0, p0, gamma } => Eos::IdealGas(IdealGas::new(rho0, p0, gamma)),
+    }
+}
+
+/// The one-time choice of the pair gradient. Two-fluid schemes are compiled renormalised
+/// only (validated): each further variant would add its own copy of every flux and kernel to
+/// the build.
+trait Assemble<const D: usize>: Material {
+    fn assemble<K: Kernel, F: NumericalFlux<D>>(
+        renormalised: bool,
+        kernel: SmoothingKernel<K, D>,
+        eos: Self,
+        flux: F,
+        clamp: f64,
+        body: Physics<D>,
+        walls: Walls<D>,
+    ) -> Box<dyn Engine<D>>;
+}
+
+impl<E: EquationOfState, const D: usize> Assemble<D> for E {
+    fn assemble<K: Kernel, F: NumericalFlux<D>>(
+        renormalised: bool,
+        kernel: SmoothingKernel<K, D>,
+        eos: Self,
+        flux: F,
+        clamp: f64,
+        body: Physics<D>,
+        walls: Walls<D>,
+    ) -> Box<dyn Engine<D>> {
+        if renormalised {
+            engine(FluidScheme::<K, E, F, Symmetric<D>, D>::new(
+                kernel, eos, flux, clamp, body, walls,
+            ))
+        } else {
+            engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
+                kernel, eos, flux, clamp, body, walls,
+            ))
         }
     }
 }
 
-fn with_eos<const D: usize, E: EquationOfState>(
+impl<const D: usize> Assemble<D> for Mixture<Eos, Eos> {
+    fn assemble<K: Kernel, F: NumericalFlux<D>>(
+        _renormalised: bool,
+        kernel: SmoothingKernel<K, D>,
+        eos: Self,
+        flux: F,
+        clamp: f64,
+        body: Physics<D>,
+        walls: Walls<D>,
+    ) -> Box<dyn Engine<D>> {
+        engine(FluidScheme::<K, Self, F, Symmetric<D>, D>::new(
+            kernel, eos, flux, clamp, body, walls,
+        ))
+    }
+}
+
+fn with_eos<const D: usize, E: Assemble<D>>(
     case: &Case,
     eos: E,
     threads: Option<usize>,
@@ -157,7 +237,7 @@ fn shifting<const D: usize, K: Kernel, W: ShiftWeight>(case: &Case, weight: W) -
 
 /// The kernel's scheme and the transport velocity (whose free-surface thresholds depend on
 /// the kernel).
-fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
+fn with_kernel<const D: usize, K: Kernel, E: Assemble<D>>(
     case: &Case,
     eos: E,
     walls: Walls<D>,
@@ -178,7 +258,7 @@ fn with_kernel<const D: usize, K: Kernel, E: EquationOfState>(
 }
 
 /// The flux of the case, with its parameters (one arm per flux and limiter).
-fn with_scheme<const D: usize, K: Kernel, E: EquationOfState>(
+fn with_scheme<const D: usize, K: Kernel, E: Assemble<D>>(
     case: &Case,
     eos: E,
     walls: Walls<D>,
@@ -232,7 +312,7 @@ fn with_scheme<const D: usize, K: Kernel, E: EquationOfState>(
     }
 }
 
-fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>(
+fn with_flux<const D: usize, K: Kernel, E: Assemble<D>, F: NumericalFlux<D>>(
     case: &Case,
     eos: E,
     walls: Walls<D>,
@@ -242,17 +322,32 @@ fn with_flux<const D: usize, K: Kernel, E: EquationOfState, F: NumericalFlux<D>>
     let kernel = SmoothingKernel::<K, D>::new(s.resolution.h_over_dx * s.resolution.dx);
     let body = Physics {
         gravity: s.gravity.as_ref().map(|g| vector(&g.g)),
-        viscosity: s.viscosity.as_ref().map(|v| Viscosity { nu: v.nu }),
+        viscosity: viscosity(s),
     };
     let clamp = s.scheme.renormalisation_clamp;
-    if s.scheme.renormalisation {
-        engine(FluidScheme::<K, E, F, Symmetric<D>, D>::new(
-            kernel, eos, flux, clamp, body, walls,
-        ))
-    } else {
-        engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
-            kernel, eos, flux, clamp, body, walls,
-        ))
+    E::assemble(
+        s.scheme.renormalisation,
+        kernel,
+        eos,
+        flux,
+        clamp,
+        body,
+        walls,
+    )
+}
+
+/// The viscosity of `[viscosity]`, or the materials' (ν of an inviscid material 0); none for
+/// an inviscid case.
+fn viscosity(s: &CaseSpec) -> Option<Viscosity> {
+    if let Some(v) = &s.viscosity {
+        return Some(Viscosity { nu: [v.nu; 2] });
+    }
+    let nu = |k: usize| s.material.get(k).and_then(|m| m.nu);
+    match (nu(0), nu(1)) {
+        (None, None) => None,
+        (a, b) => Some(Viscosity {
+            nu: [a.unwrap_or(0.0), b.unwrap_or(0.0)],
+        }),
     }
 }
 
@@ -303,7 +398,7 @@ fn gravity_wave_speed(case: &Case) -> f64 {
 
 /// Fills every `[[fluid]]` block on its lattice (cell-centred, spacing as close to Δx as the
 /// block allows) and sets the initial fields; then lays the `[[wall]]` particles after them.
-fn fill<const D: usize, E: EquationOfState>(
+fn fill<const D: usize, E: Material>(
     case: &Case,
     eos: &E,
 ) -> Result<(Particles<D>, Walls<D>), CaseError> {
@@ -328,28 +423,32 @@ fn fill<const D: usize, E: EquationOfState>(
                 })
             })
             .collect();
-        let states: Vec<Result<(f64, Vector<D>), String>> = positions
+        let states: Vec<Result<(f64, Vector<D>, f64), String>> = positions
             .par_iter()
             .map(|x| {
-                let seed = initial_fields(case, eos, block, x)?;
+                let y = mass_fraction::<D, E>(case, block, x)?;
+                let seed = initial_fields(case, eos, block, x, y)?;
                 let rho = match (seed.density, seed.pressure) {
                     (Some(r), _) => r,
-                    (None, Some(p)) => eos.density(p).ok_or_else(|| {
+                    (None, Some(p)) => eos.density_at(p, y).ok_or_else(|| {
                         format!("the initial pressure {p} at {:?} has no density under the EOS; raise the pressure or the EOS background", x.as_slice())
                     })?,
-                    (None, None) => eos.reference_density(),
+                    (None, None) => eos.rest_density(y),
                 };
-                Ok((rho, seed.velocity))
+                Ok((rho, seed.velocity, y))
             })
             .collect();
         for (x, st) in positions.into_iter().zip(states) {
-            let (rho, v) = st.map_err(|message| CaseError {
+            let (rho, v, y) = st.map_err(|message| CaseError {
                 file: case.source.clone(),
                 line: locate::line_of_key(&case.text, &format!("fluid.{b}")),
                 key: Some(format!("fluid.{b}")),
                 message,
             })?;
             particles.push(x, v, rho, omega, ParticleKind::Fluid);
+            if E::MIXTURE {
+                particles.y.push(y);
+            }
         }
     }
     if let Some(input) = &case.particles {
@@ -378,7 +477,7 @@ fn fill<const D: usize, E: EquationOfState>(
         .iter()
         .flat_map(|wall| mirror_planes::<D>(wall, support, &centroid))
         .collect();
-    let p_floor = eos.pressure(eos.reference_density()).min(0.0);
+    let p_floor = eos.pressure_floor();
     let mut walls = Walls::new(fluid, Vec::new(), Vec::new(), p_floor, mirrors);
     let periodic: [bool; D] =
         std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a]));
@@ -403,13 +502,17 @@ fn fill<const D: usize, E: EquationOfState>(
     for wall in &s.wall {
         for w in wall_particles::<D>(wall, s.resolution.dx, layers, periodic) {
             let zero = Vector::<D>::zeros();
+            // A wall's density and Y are extrapolated from the fluid at every stage.
             particles.push(
                 w.x,
                 zero,
-                eos.reference_density(),
+                eos.rest_density(1.0),
                 w.omega,
                 ParticleKind::Wall,
             );
+            if E::MIXTURE {
+                particles.y.push(1.0);
+            }
             walls.normal.push(w.normal);
             walls.slip.push(w.slip);
         }
@@ -418,7 +521,7 @@ fn fill<const D: usize, E: EquationOfState>(
 }
 
 /// Appends caller-given particles (already checked by `Case::with_particles`).
-fn add_given<const D: usize, E: EquationOfState>(
+fn add_given<const D: usize, E: Material>(
     case: &Case,
     eos: &E,
     input: &ParticleInput,
@@ -433,7 +536,7 @@ fn add_given<const D: usize, E: EquationOfState>(
             .unwrap_or_else(Vector::<D>::zeros);
         let rho = match (&input.density, &input.pressure) {
             (Some(r), _) => r[i],
-            (None, Some(p)) => eos.density(p[i]).ok_or_else(|| CaseError {
+            (None, Some(p)) => eos.density_at(p[i], 1.0).ok_or_else(|| CaseError {
                 file: case.source.clone(),
                 line: None,
                 key: Some("pressure".to_string()),
@@ -442,7 +545,7 @@ fn add_given<const D: usize, E: EquationOfState>(
                     p[i]
                 ),
             })?,
-            (None, None) => eos.reference_density(),
+            (None, None) => eos.rest_density(1.0),
         };
         let omega = input.volume.as_ref().map_or(omega0, |w| w[i]);
         particles.push(vector(x), v, rho, omega, ParticleKind::Fluid);
@@ -450,11 +553,32 @@ fn add_given<const D: usize, E: EquationOfState>(
     Ok(())
 }
 
-fn initial_fields<const D: usize, E: EquationOfState>(
+/// Y of the particle at `x` of `block`: 1 in the first `[[material]]`, 0 in the second
+/// (unused for one fluid); an error where no block or region names a material there.
+fn mass_fraction<const D: usize, E: Material>(
+    case: &Case,
+    block: &FluidSpec,
+    x: &Vector<D>,
+) -> Result<f64, String> {
+    if !E::MIXTURE {
+        return Ok(1.0);
+    }
+    match case.spec.material_at(block, x.as_slice()) {
+        Some(0) => Ok(1.0),
+        Some(_) => Ok(0.0),
+        None => Err(format!(
+            "the particle at {:?} has no material: give the block material = \"...\" or cover it with a [[fluid.region]] that names one",
+            x.as_slice()
+        )),
+    }
+}
+
+fn initial_fields<const D: usize, E: Material>(
     case: &Case,
     eos: &E,
     block: &FluidSpec,
     x: &Vector<D>,
+    y: f64,
 ) -> Result<Seed<D>, String> {
     let mut seed = Seed {
         density: block.density,
@@ -470,7 +594,12 @@ fn initial_fields<const D: usize, E: EquationOfState>(
             let g = vector::<D>(&case.spec.gravity.as_ref().expect("validated").g);
             let up = -g / g.norm();
             let depth = (surface - x.dot(&up)).max(0.0);
-            seed.density = Some(hydrostatic_density(eos, g.norm(), depth).ok_or_else(|| {
+            let balanced = if E::MIXTURE {
+                layered_density(case, eos, block, x, *surface, g)
+            } else {
+                hydrostatic_density(eos, y, eos.rest_density(y), g.norm() * depth)
+            };
+            seed.density = Some(balanced.ok_or_else(|| {
                 format!("no density balances the hydrostatic pressure at depth {depth}")
             })?);
             seed.pressure = None;
@@ -487,24 +616,23 @@ fn initial_fields<const D: usize, E: EquationOfState>(
             let r = x - c;
             seed.velocity[0] = omega * r[1];
             seed.velocity[1] = -omega * r[0];
+            let rho0 = eos.rest_density(y);
             seed.pressure = Some(
-                eos.pressure(eos.reference_density())
-                    + rotating_patch_pressure(r[0], r[1], *omega, *side, eos.reference_density()),
+                eos.state(rho0, y).p + rotating_patch_pressure(r[0], r[1], *omega, *side, rho0),
             );
             seed.density = None;
         }
         Some(ProfileSpec::TaylorGreen { speed, length }) => {
-            let rho0 = eos.reference_density();
+            let rho0 = eos.rest_density(y);
             let (v, p) = taylor_green(x[0], x[1], *speed, *length, rho0);
             (seed.velocity[0], seed.velocity[1]) = (v[0], v[1]);
-            seed.pressure = Some(eos.pressure(rho0) + p);
+            seed.pressure = Some(eos.state(rho0, y).p + p);
             seed.density = None;
         }
         None => {}
     }
     for region in &block.region {
-        let inside = (0..D).all(|a| x[a] >= region.min[a] && x[a] < region.max[a]);
-        if inside {
+        if region.contains(x.as_slice()) {
             if region.density.is_some() || region.pressure.is_some() {
                 seed.density = region.density;
                 seed.pressure = region.pressure;
@@ -515,4 +643,63 @@ fn initial_fields<const D: usize, E: EquationOfState>(
         }
     }
     Ok(seed)
+}
+
+/// The density at `x` in exact hydrostatic balance under a free surface at height `surface`
+/// through the layers of the two fluids above it (`block`'s materials along the vertical):
+/// within each layer Φ_k(ρ) + |g| z is constant, and the pressure is continuous where the
+/// layers meet (found to 10⁻⁹ Δx by bisection between samples Δx/8 apart).
+fn layered_density<const D: usize, E: Material>(
+    case: &Case,
+    eos: &E,
+    block: &FluidSpec,
+    x: &Vector<D>,
+    surface: f64,
+    g: Vector<D>,
+) -> Option<f64> {
+    let up = -g / g.norm();
+    let height = x.dot(&up);
+    let fraction_at = |z: f64| {
+        let point = x + up * (z - height);
+        match case.spec.material_at(block, point.as_slice()) {
+            Some(0) => 1.0,
+            _ => 0.0,
+        }
+    };
+    let step = case.spec.resolution.dx / 8.0;
+    let mut top = surface.max(height);
+    let mut y = fraction_at(top - 1e-12 * step.max(1.0));
+    let mut p = eos.state(eos.rest_density(y), y).p;
+    while top > height {
+        // The bottom of this layer: the next sample of another fluid, refined.
+        let mut bottom = (top - step).max(height);
+        while bottom > height && fraction_at(bottom) == y {
+            bottom = (bottom - step).max(height);
+        }
+        let next = fraction_at(bottom);
+        if next != y {
+            let (mut hi, mut lo) = (bottom + step, bottom);
+            while hi - lo > 1e-9 * step {
+                let mid = 0.5 * (hi + lo);
+                if fraction_at(mid) == y {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            bottom = lo.max(height);
+        }
+        let rho_top = eos.density_at(p, y)?;
+        let rho = hydrostatic_density(eos, y, rho_top, g.norm() * (top - bottom))?;
+        if bottom <= height && next == y {
+            return Some(rho);
+        }
+        p = eos.state(rho, y).p;
+        if bottom <= height {
+            // The particle sits on the interface, in the other fluid.
+            return eos.density_at(p, next);
+        }
+        (top, y) = (bottom, next);
+    }
+    eos.density_at(p, y)
 }

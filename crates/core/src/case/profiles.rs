@@ -1,6 +1,6 @@
 //! Named analytic initial profiles.
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 
 /// Initial pressure of Colagrossi's rotating square patch (Colagrossi 2005; docs/theory.md
 /// (12.2)) at (x, y) relative to the centre: the solution of Δp = 2ρω² with p = 0 on the sides
@@ -36,19 +36,20 @@ pub fn taylor_green(x: f64, y: f64, speed: f64, length: f64, rho: f64) -> ([f64;
     (v, p)
 }
 
-/// Density at `depth` below a free surface in exact hydrostatic balance for any barotropic
-/// EOS: ∇Φ = ∇p/ρ = g gives Φ(ρ) = Φ(ρ_s) + |g|·depth, with ρ_s = ρ0 at the surface.
-/// Solved by bisection (Φ is increasing); `None` if no density in (0, 100 ρ0] fits.
-pub fn hydrostatic_density<E: EquationOfState>(eos: &E, g: f64, depth: f64) -> Option<f64> {
-    let rho0 = eos.reference_density();
-    let target = eos.enthalpy(rho0) + g * depth;
+/// Density in exact hydrostatic balance a potential `rise` = |g|·Δz below a point of density
+/// `rho_top`, for any barotropic fluid of composition `y`: ∇Φ = ∇p/ρ = g gives
+/// Φ(ρ) = Φ(ρ_top) + |g| Δz. Solved by bisection (Φ is increasing); `None` if no density in
+/// (10⁻⁶ ρ0, 100 ρ0] fits, ρ0 the composition's rest density.
+pub fn hydrostatic_density<M: Material>(m: &M, y: f64, rho_top: f64, rise: f64) -> Option<f64> {
+    let rho0 = m.rest_density(y);
+    let target = m.potential(rho_top, y) + rise;
     let (mut lo, mut hi) = (1e-6 * rho0, 100.0 * rho0);
-    if eos.enthalpy(lo) > target || eos.enthalpy(hi) < target {
+    if m.potential(lo, y) > target || m.potential(hi, y) < target {
         return None;
     }
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if eos.enthalpy(mid) > target {
+        if m.potential(mid, y) > target {
             hi = mid;
         } else {
             lo = mid;
@@ -60,7 +61,7 @@ pub fn hydrostatic_density<E: EquationOfState>(eos: &E, g: f64, depth: f64) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::eos::Tait;
+    use crate::physics::eos::{EquationOfState, Tait};
 
     #[test]
     fn patch_centre_pressure_matches_series_value() {
@@ -105,10 +106,10 @@ mod tests {
     fn hydrostatic_balance_is_exact() {
         let eos = Tait::new(1000.0, 30.0, 7.0, 0.0);
         let (g, dz) = (9.81, 1e-4);
-        let r1 = hydrostatic_density(&eos, g, 0.5).unwrap();
-        let r2 = hydrostatic_density(&eos, g, 0.5 + dz).unwrap();
+        let r1 = hydrostatic_density(&eos, 1.0, 1000.0, g * 0.5).unwrap();
+        let r2 = hydrostatic_density(&eos, 1.0, 1000.0, g * (0.5 + dz)).unwrap();
         let dpdz = (eos.pressure(r2) - eos.pressure(r1)) / dz;
         assert!((dpdz / (0.5 * (r1 + r2) * g) - 1.0).abs() < 1e-6);
-        assert!((hydrostatic_density(&eos, g, 0.0).unwrap() - 1000.0).abs() < 1e-9);
+        assert!((hydrostatic_density(&eos, 1.0, 1000.0, 0.0).unwrap() - 1000.0).abs() < 1e-9);
     }
 }

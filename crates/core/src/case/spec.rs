@@ -19,8 +19,12 @@ pub struct CaseSpec {
     /// Smoothing kernel.
     #[serde(default)]
     pub kernel: KernelSpec,
-    /// Equation of state.
-    pub eos: EosSpec,
+    /// Equation of state of a one-fluid case (two-fluid cases give `[[material]]` tables).
+    pub eos: Option<EosSpec>,
+    /// The fluids of a two-fluid case, each with its equation of state and viscosity
+    /// (docs/theory.md §13); `[[fluid]]` blocks and regions assign them by name.
+    #[serde(default)]
+    pub material: Vec<MaterialSpec>,
     /// Numerical scheme.
     #[serde(default)]
     pub scheme: SchemeSpec,
@@ -57,7 +61,8 @@ pub struct MonitorSpec {
     pub wall_pressure: Vec<Vec<f64>>,
     /// Radius of the sensors' window along the wall (absent: the kernel support 2h).
     pub sensor_radius: Option<f64>,
-    /// The surge front along this axis: the largest coordinate of any fluid particle.
+    /// The surge front along this axis: the largest coordinate of any fluid particle (two-fluid
+    /// cases: of the first `[[material]]`).
     pub front: Option<Axis>,
     /// Free-surface height at these horizontal positions (D − 1 coordinates each): the highest
     /// fluid particle centre within h of the vertical line there, along the last axis.
@@ -421,10 +426,48 @@ pub struct ViscositySpec {
     pub nu: f64,
 }
 
+/// One `[[material]]`: a named fluid.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// The name blocks and regions refer to.
+    pub name: String,
+    /// Its equation of state.
+    pub eos: EosSpec,
+    /// Its kinematic viscosity ν [m²/s] (absent: inviscid).
+    pub nu: Option<f64>,
+}
+
+/// A horizontal surface with an optional sine wave along the first axis,
+/// height = level + amplitude · sin(2π x / wavelength) (the last axis is vertical).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSpec {
+    /// Mean height.
+    pub level: f64,
+    /// Amplitude of the wave (default 0: flat).
+    #[serde(default)]
+    pub amplitude: f64,
+    /// Its wavelength (needed with an amplitude).
+    pub wavelength: Option<f64>,
+}
+
+impl SurfaceSpec {
+    /// The surface's height above the horizontal position `x0` (first axis).
+    pub fn height(&self, x0: f64) -> f64 {
+        match self.wavelength {
+            Some(l) => self.level + self.amplitude * (2.0 * std::f64::consts::PI * x0 / l).sin(),
+            None => self.level,
+        }
+    }
+}
+
 /// One `[[fluid]]` block: a box filled on a lattice at spacing Δx.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidSpec {
+    /// The `[[material]]` of its particles (two-fluid cases; regions may assign another).
+    pub material: Option<String>,
     /// Lower corner.
     pub min: Vec<f64>,
     /// Upper corner.
@@ -569,6 +612,44 @@ pub struct RegionSpec {
     pub pressure: Option<f64>,
     /// Velocity inside.
     pub velocity: Option<Vec<f64>>,
+    /// The `[[material]]` of the particles inside.
+    pub material: Option<String>,
+    /// Only the part of the box above this surface.
+    pub above: Option<SurfaceSpec>,
+    /// Only the part of the box below this surface.
+    pub below: Option<SurfaceSpec>,
+}
+
+impl RegionSpec {
+    /// Whether `x` lies inside: in the box (lower corner inclusive) and on the right side of
+    /// its surfaces.
+    pub fn contains(&self, x: &[f64]) -> bool {
+        let d = x.len();
+        (0..d).all(|a| x[a] >= self.min[a] && x[a] < self.max[a])
+            && self
+                .above
+                .as_ref()
+                .is_none_or(|s| x[d - 1] > s.height(x[0]))
+            && self
+                .below
+                .as_ref()
+                .is_none_or(|s| x[d - 1] <= s.height(x[0]))
+    }
+}
+
+impl CaseSpec {
+    /// Index into `material` of the fluid at `x` in block `block`: the last region containing
+    /// `x` that names one, else the block's; `None` where neither does (or the name is unknown).
+    pub fn material_at(&self, block: &FluidSpec, x: &[f64]) -> Option<usize> {
+        let name = block
+            .region
+            .iter()
+            .rev()
+            .find(|r| r.material.is_some() && r.contains(x))
+            .and_then(|r| r.material.as_ref())
+            .or(block.material.as_ref())?;
+        self.material.iter().position(|m| &m.name == name)
+    }
 }
 
 /// Named analytic initial profiles.

@@ -1,6 +1,8 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
-use super::spec::{EosSpec, FluidSpec, ProfileSpec, WallModel, WallSpec};
+use super::spec::{
+    EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
+};
 use super::wall_lattice;
 use super::{Case, CaseError, locate};
 use crate::particles::neighbours::MIN_PERIODIC_CELLS;
@@ -129,34 +131,7 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
             }
         }
     }
-    match s.eos {
-        EosSpec::Tait {
-            rho0, c0, gamma, ..
-        } => {
-            c.positive("eos.rho0", rho0, "the reference density")?;
-            c.positive("eos.c0", c0, "the sound speed")?;
-            if gamma <= 1.0 || !gamma.is_finite() {
-                return Err(c.fail(
-                    "eos.gamma",
-                    format!("= {gamma}: the Tait exponent must exceed 1 (7 for water)"),
-                ));
-            }
-        }
-        EosSpec::Linear { rho0, c0, .. } => {
-            c.positive("eos.rho0", rho0, "the reference density")?;
-            c.positive("eos.c0", c0, "the sound speed")?;
-        }
-        EosSpec::IdealGas { rho0, p0, gamma } => {
-            c.positive("eos.rho0", rho0, "the reference density")?;
-            c.positive("eos.p0", p0, "the reference pressure")?;
-            if gamma <= 1.0 || !gamma.is_finite() {
-                return Err(c.fail(
-                    "eos.gamma",
-                    format!("= {gamma}: the heat-capacity ratio must exceed 1 (1.4 for air)"),
-                ));
-            }
-        }
-    }
+    check_materials(&c)?;
     let sc = &s.scheme;
     c.within(
         "scheme.renormalisation_clamp",
@@ -269,6 +244,154 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         return Err(c.fail("resolution.dx", format!("the case would create {total} particles, more than {MAX_PARTICLES}; coarsen resolution.dx")));
     }
     Ok(())
+}
+
+/// Checks one equation of state; `prefix` is its key ("eos." or "material.k.eos.").
+fn check_eos(c: &Checker<'_>, prefix: &str, eos: &EosSpec) -> Result<(), CaseError> {
+    let key = |k: &str| format!("{prefix}{k}");
+    match *eos {
+        EosSpec::Tait {
+            rho0, c0, gamma, ..
+        } => {
+            c.positive(&key("rho0"), rho0, "the reference density")?;
+            c.positive(&key("c0"), c0, "the sound speed")?;
+            if gamma <= 1.0 || !gamma.is_finite() {
+                return Err(c.fail(
+                    &key("gamma"),
+                    format!("= {gamma}: the Tait exponent must exceed 1 (7 for water)"),
+                ));
+            }
+        }
+        EosSpec::Linear { rho0, c0, .. } => {
+            c.positive(&key("rho0"), rho0, "the reference density")?;
+            c.positive(&key("c0"), c0, "the sound speed")?;
+        }
+        EosSpec::IdealGas { rho0, p0, gamma } => {
+            c.positive(&key("rho0"), rho0, "the reference density")?;
+            c.positive(&key("p0"), p0, "the reference pressure")?;
+            if gamma <= 1.0 || !gamma.is_finite() {
+                return Err(c.fail(
+                    &key("gamma"),
+                    format!("= {gamma}: the heat-capacity ratio must exceed 1 (1.4 for air)"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks `[eos]` or the `[[material]]` tables (one of them, at most two materials, unique
+/// names, their laws and viscosities) and the material names blocks and regions give.
+fn check_materials(c: &Checker<'_>) -> Result<(), CaseError> {
+    let s = &c.case.spec;
+    let materials = &s.material;
+    match (&s.eos, materials.is_empty()) {
+        (Some(eos), true) => check_eos(c, "eos.", eos)?,
+        (None, true) => {
+            return Err(c.fail(
+                "eos",
+                "the case has no equation of state; add an [eos] table (one fluid) or [[material]] tables (two fluids)".into(),
+            ));
+        }
+        (Some(_), false) => {
+            return Err(c.fail(
+                "eos",
+                "give either [eos] (one fluid) or [[material]] tables, each with its own eos, not both; remove [eos]".into(),
+            ));
+        }
+        (None, false) => {}
+    }
+    if materials.len() > 2 {
+        return Err(c.fail(
+            "material",
+            format!(
+                "the case names {} materials; the bi-fluid model holds two: keep two [[material]] tables",
+                materials.len()
+            ),
+        ));
+    }
+    if !materials.is_empty() && s.viscosity.is_some() {
+        return Err(c.fail(
+            "viscosity",
+            "with [[material]] tables each material has its own viscosity: remove [viscosity] and give each material nu = ...".into(),
+        ));
+    }
+    for (k, m) in materials.iter().enumerate() {
+        if m.name.trim().is_empty() {
+            return Err(c.fail(
+                &format!("material.{k}.name"),
+                "is empty; name the material (e.g. \"water\")".into(),
+            ));
+        }
+        if materials[..k].iter().any(|o| o.name == m.name) {
+            return Err(c.fail(
+                &format!("material.{k}.name"),
+                format!(
+                    "= {:?} names two materials; give each a different name",
+                    m.name
+                ),
+            ));
+        }
+        check_eos(c, &format!("material.{k}.eos."), &m.eos)?;
+        if let Some(nu) = m.nu {
+            c.positive(
+                &format!("material.{k}.nu"),
+                nu,
+                "the kinematic viscosity (m²/s; water 1e-6)",
+            )?;
+        }
+    }
+    let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+    let known = |key: &str, name: &Option<String>| {
+        match name {
+        None => Ok(()),
+        Some(_) if names.is_empty() => Err(c.fail(
+            key,
+            "names a material but the case defines none; add [[material]] tables (name, eos) or remove the key".into(),
+        )),
+        Some(n) if names.contains(&n.as_str()) => Ok(()),
+        Some(n) => Err(c.fail(
+            key,
+            format!("= {n:?} is not a [[material]]; the case defines {names:?}"),
+        )),
+    }
+    };
+    for (b, f) in s.fluid.iter().enumerate() {
+        known(&format!("fluid.{b}.material"), &f.material)?;
+        for (r, region) in f.region.iter().enumerate() {
+            known(&format!("fluid.{b}.region.{r}.material"), &region.material)?;
+        }
+    }
+    if materials.len() == 2 {
+        if s.scheme.gamma_variant == GammaVariantKind::Particle {
+            return Err(c.fail(
+                "scheme.gamma_variant",
+                "= \"particle\" is not defined for two fluids (its density gradient crosses the interface); use \"pair\"".into(),
+            ));
+        }
+        if !s.scheme.renormalisation {
+            return Err(c.fail(
+                "scheme.renormalisation",
+                "= false is not offered for two fluids; two-fluid cases run renormalised (remove the key)".into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks a region's surface: finite, and a positive wavelength with any amplitude.
+fn check_surface(c: &Checker<'_>, key: &str, surface: &SurfaceSpec) -> Result<(), CaseError> {
+    if !surface.level.is_finite() || !surface.amplitude.is_finite() {
+        return Err(c.fail(key, "level and amplitude must be finite numbers".into()));
+    }
+    match surface.wavelength {
+        Some(l) => c.positive(&format!("{key}.wavelength"), l, "the wavelength"),
+        None if surface.amplitude != 0.0 => Err(c.fail(
+            key,
+            "has an amplitude but no wavelength; add wavelength = ...".into(),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension; or a plane
@@ -463,6 +586,11 @@ fn check_block(c: &Checker<'_>, b: usize, f: &FluidSpec) -> Result<usize, CaseEr
             region.pressure,
             region.velocity.as_deref(),
         )?;
+        for (name, surface) in [("above", &region.above), ("below", &region.below)] {
+            if let Some(surface) = surface {
+                check_surface(c, &format!("{rk}{name}"), surface)?;
+            }
+        }
     }
     // The 2D analytic profiles and their finite parameters.
     let two_dimensional = |name: &str| {
@@ -561,6 +689,12 @@ pub fn particles(case: &Case, input: &super::ParticleInput) -> Result<(), CaseEr
         key: Some(key.to_string()),
         message,
     };
+    if case.spec.material.len() == 2 {
+        return Err(fail(
+            "positions",
+            "particles given by arrays carry no material; a two-fluid case fills its [[fluid]] blocks".into(),
+        ));
+    }
     let len = input.positions.len();
     if len == 0 || !len.is_multiple_of(d) {
         return Err(fail(

@@ -13,10 +13,10 @@
 //! the rotating patch at M = 0.01 five times the kinetic energy it cost at M = 0.1
 //! (docs/theory.md §5.6). Symmetric in i, j, so mass and momentum stay exact.
 
-use super::muscl::{Limiter, at_surface, reconstruct_towards};
+use super::muscl::{Limiter, at_interface, at_surface, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 use rayon::prelude::*;
 
@@ -122,7 +122,7 @@ impl<L: Limiter> GammaFlux<L> {
 
     /// ρ and ρv of particle `k` reconstructed towards its partner at `towards` = x_partner − x_k.
     #[inline(always)]
-    fn transported_from<const D: usize>(
+    fn transported_from<E: Material, const D: usize>(
         &self,
         f: &Fields<D>,
         k: usize,
@@ -132,6 +132,7 @@ impl<L: Limiter> GammaFlux<L> {
         let (rho, v) = (f.rho[k], f.v[k]);
         if self.transported != Transported::UpwindMuscl
             || at_surface(f, k, other, self.surface_lambda)
+            || at_interface::<E, D>(f, k, other)
         {
             return (rho, v * rho);
         }
@@ -157,7 +158,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
         }
     }
 
-    fn prepare<E: EquationOfState>(
+    fn prepare<E: Material>(
         &self,
         eos: &E,
         f: &Fields<D>,
@@ -182,7 +183,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
             .zip(s.pi.par_iter_mut())
             .enumerate()
             .for_each(|(i, (psi, pi))| {
-                *psi = eos.enthalpy(rho[i]) - g.dot(&x[i]);
+                *psi = eos.potential(rho[i], f.mass_fraction::<E>(i)) - g.dot(&x[i]);
                 *pi = p[i] - alpha * dt * rho[i] * c[i] * c[i] * grad_v[i].trace();
             });
         if self.beta > 0.0 {
@@ -197,7 +198,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
     }
 
     #[inline(always)]
-    fn pair_flux<E: EquationOfState>(
+    fn pair_flux<E: Material>(
         &self,
         _eos: &E,
         f: &Fields<D>,
@@ -212,9 +213,14 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
             GammaVariant::Pair => {
                 let r = rij.norm();
                 if r > 0.0 {
-                    // n_ij points from i to j, i.e. along −r_ij.
-                    let c_bar = 0.5 * (f.c[i] + f.c[j]);
-                    w += rij * (self.gamma * (s.psi[j] - s.psi[i]) / (2.0 * c_bar * r));
+                    // n_ij points from i to j, i.e. along −r_ij. Not across a two-fluid
+                    // interface: no mass crosses a contact in its own frame, and the heavy
+                    // fluid's upwinded density turns the smallest pressure mismatch into a
+                    // mass flux that drowns the light fluid's particles (docs/theory.md §13.2).
+                    if !at_interface::<E, D>(f, i, j) {
+                        let c_bar = 0.5 * (f.c[i] + f.c[j]);
+                        w += rij * (self.gamma * (s.psi[j] - s.psi[i]) / (2.0 * c_bar * r));
+                    }
                 }
             }
             GammaVariant::Particle => w -= (s.dv[i] + s.dv[j]) * 0.5,
@@ -232,11 +238,21 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
                 } else {
                     (j, i, *rij)
                 };
-                self.transported_from(f, k, other, &towards)
+                self.transported_from::<E, D>(f, k, other, &towards)
             }
         };
-        let mut pressure = 0.5 * (s.pi[i] + s.pi[j]);
-        if self.beta > 0.0 {
+        let mut pressure = if at_interface::<E, D>(f, i, j) {
+            // The pressure of the contact between two materials, weighted by the other side's
+            // impedance: a water–air pair pushes with the air's pressure, so that the light
+            // fluid does not feel the heavy one's hydrostatic gradient (docs/theory.md §13.2).
+            let (zi, zj) = (f.rho[i] * f.c[i], f.rho[j] * f.c[j]);
+            (zj * s.pi[i] + zi * s.pi[j]) / (zi + zj)
+        } else {
+            0.5 * (s.pi[i] + s.pi[j])
+        };
+        // Not across an interface: ρ̄U there would be the heavy fluid's dissipation acting on
+        // the light one.
+        if self.beta > 0.0 && !at_interface::<E, D>(f, i, j) {
             let r = rij.norm();
             if r > 0.0 {
                 // Δx = x_j − x_i = −r_ij.

@@ -1,11 +1,12 @@
-//! MUSCL-HLLC for one barotropic fluid (docs/theory.md §4.1–4.4): the HLL flux for (ρ, ρu)
+//! MUSCL-HLLC (docs/theory.md §4.1–4.4): for one barotropic fluid the HLL flux for (ρ, ρu)
 //! with the tangential momentum upwinded by the contact, evaluated on the ray of the moving
-//! ALE interface.
+//! ALE interface; for two fluids the contact's two star states (§13.3), which carry the density
+//! jump of the interface instead of averaging it over the fan.
 
-use super::muscl::{Limiter, at_surface, reconstruct_towards};
+use super::muscl::{Limiter, at_interface, at_surface, reconstruct_towards};
 use super::{NumericalFlux, PairFlux};
 use crate::Vector;
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 use rayon::prelude::*;
 
@@ -16,6 +17,8 @@ pub struct RiemannState<const D: usize> {
     pub rho: f64,
     /// Velocity.
     pub v: Vector<D>,
+    /// Mass fraction of fluid 1 (1 for a single fluid).
+    pub y: f64,
 }
 
 /// ALE flux g(n) = (ρ(u − λ0), ρv(u − λ0) + p n) of the HLL(C) fan between `left` and `right`
@@ -23,7 +26,7 @@ pub struct RiemannState<const D: usize> {
 /// (docs/theory.md (4.8)–(4.9), (4.2)). Wave speeds: the simple bounds of Davis (1988),
 /// S_L = min(u_L − c_L, u_R − c_R), S_R = max(u_L + c_L, u_R + c_R), docs/theory.md (4.6).
 #[inline]
-pub fn hllc_ale<E: EquationOfState, const D: usize>(
+pub fn hllc_ale<E: Material, const D: usize>(
     eos: &E,
     left: &RiemannState<D>,
     right: &RiemannState<D>,
@@ -32,14 +35,31 @@ pub fn hllc_ale<E: EquationOfState, const D: usize>(
 ) -> (f64, Vector<D>) {
     let (rl, rr) = (left.rho, right.rho);
     let (ul, ur) = (left.v.dot(n), right.v.dot(n));
-    let (pl, cl) = eos.pressure_and_sound_speed(rl);
-    let (pr, cr) = eos.pressure_and_sound_speed(rr);
+    let (pl, cl) = eos.state(rl, left.y).pair();
+    let (pr, cr) = eos.state(rr, right.y).pair();
     let sl = (ul - cl).min(ur - cr);
     let sr = (ul + cl).max(ur + cr);
     let (g_mass, g_normal) = if lambda0 <= sl {
         (rl * (ul - lambda0), rl * ul * (ul - lambda0) + pl)
     } else if lambda0 >= sr {
         (rr * (ur - lambda0), rr * ur * (ur - lambda0) + pr)
+    } else if E::MIXTURE {
+        // The star states ρ*_K = ρ_K (S_K − u_K)/(S_K − S*) either side of Toro's contact: a
+        // density jump at rest (S* = λ0 = 0) exchanges no mass, where the HLL average would
+        // pump ½ S Δρ across a 1000:1 interface.
+        let Contact {
+            s_star,
+            p_star,
+            dl,
+            dr,
+        } = Contact::new((rl, ul, pl), (rr, ur, pr), sl, sr);
+        let rho_star = if lambda0 <= s_star {
+            dl / (sl - s_star)
+        } else {
+            dr / (sr - s_star)
+        };
+        let mass = rho_star * (s_star - lambda0);
+        (mass, mass * s_star + p_star)
     } else {
         // HLL average state and flux for U = (ρ, ρu), F = (ρu, ρu² + p).
         let inv = 1.0 / (sr - sl);
@@ -56,6 +76,29 @@ pub fn hllc_ale<E: EquationOfState, const D: usize>(
     let upwind = if g_mass >= 0.0 { left } else { right };
     let tangential = upwind.v - n * upwind.v.dot(n);
     (g_mass, n * g_normal + tangential * g_mass)
+}
+
+/// The contact wave of Toro, Spruce & Speares (1994) between two states (ρ, u, p) and the
+/// outer wave speeds S_L, S_R: S*, p* and the mass fluxes ρ_K (S_K − u_K) into either wave.
+struct Contact {
+    s_star: f64,
+    p_star: f64,
+    dl: f64,
+    dr: f64,
+}
+
+impl Contact {
+    #[inline]
+    fn new((rl, ul, pl): (f64, f64, f64), (rr, ur, pr): (f64, f64, f64), sl: f64, sr: f64) -> Self {
+        let (dl, dr) = (rl * (sl - ul), rr * (sr - ur));
+        let s_star = ((pr - pl + ul * dl - ur * dr) / (dl - dr)).clamp(sl, sr);
+        Self {
+            s_star,
+            p_star: pl + dl * (s_star - ul),
+            dl,
+            dr,
+        }
+    }
 }
 
 /// What MUSCL-HLLC computes once per particle and stage.
@@ -88,7 +131,7 @@ impl<L: Limiter> HllcFlux<L> {
 
     /// Reconstructed left (i) and right (j) states at the pair midpoint.
     #[inline]
-    fn reconstruct<const D: usize>(
+    fn reconstruct<E: Material, const D: usize>(
         &self,
         f: &Fields<D>,
         s: &HllcScratch<D>,
@@ -106,19 +149,25 @@ impl<L: Limiter> HllcFlux<L> {
             None => f.rho[k],
         };
         // Built only where used: most pairs of a second-order run never fall back.
+        let (yi, yj) = (f.mass_fraction::<E>(i), f.mass_fraction::<E>(j));
         let first = || {
             (
                 RiemannState {
                     rho: hydrostatic(i, -rij),
                     v: f.v[i],
+                    y: yi,
                 },
                 RiemannState {
                     rho: hydrostatic(j, *rij),
                     v: f.v[j],
+                    y: yj,
                 },
             )
         };
-        if !L::SECOND_ORDER || at_surface(f, i, j, self.surface_lambda) {
+        if !L::SECOND_ORDER
+            || at_surface(f, i, j, self.surface_lambda)
+            || at_interface::<E, D>(f, i, j)
+        {
             return first();
         }
         match (
@@ -126,8 +175,16 @@ impl<L: Limiter> HllcFlux<L> {
             reconstruct_towards::<L, D>(f, j, i, rij),
         ) {
             (Some((rho_l, vl)), Some((rho_r, vr))) => (
-                RiemannState { rho: rho_l, v: vl },
-                RiemannState { rho: rho_r, v: vr },
+                RiemannState {
+                    rho: rho_l,
+                    v: vl,
+                    y: yi,
+                },
+                RiemannState {
+                    rho: rho_r,
+                    v: vr,
+                    y: yj,
+                },
             ),
             _ => first(),
         }
@@ -138,7 +195,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
     const NEEDS_GRADIENTS: bool = L::SECOND_ORDER;
     type Scratch = HllcScratch<D>;
 
-    fn prepare<E: EquationOfState>(
+    fn prepare<E: Material>(
         &self,
         _eos: &E,
         f: &Fields<D>,
@@ -159,7 +216,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
     }
 
     #[inline(always)]
-    fn pair_flux<E: EquationOfState>(
+    fn pair_flux<E: Material>(
         &self,
         eos: &E,
         fields: &Fields<D>,
@@ -174,7 +231,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
             return PairFlux::zero();
         }
         let n = a / norm;
-        let (left, right) = self.reconstruct(fields, scratch, i, j, rij);
+        let (left, right) = self.reconstruct::<E, D>(fields, scratch, i, j, rij);
         let lambda0 = 0.5 * (fields.v0[i] + fields.v0[j]).dot(&n);
         let (mass, momentum) = hllc_ale(eos, &left, &right, &n, lambda0);
         PairFlux {
@@ -188,13 +245,14 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
 mod tests {
     use super::*;
     use crate::flux::FirstOrder;
-    use crate::physics::eos::{Linear, Tait};
+    use crate::physics::eos::{EquationOfState, Linear, Tait};
     use proptest::prelude::*;
 
     fn state(rho: f64, vx: f64, vy: f64) -> RiemannState<2> {
         RiemannState {
             rho,
             v: Vector::<2>::new(vx, vy),
+            y: 1.0,
         }
     }
 
@@ -251,7 +309,7 @@ mod tests {
         let g = Vector::<2>::new(0.0, -9.81);
         let dz = 0.02;
         let mut f = Fields::<2>::default();
-        f.resize(2, false);
+        f.resize(2, false, false, false);
         let x = [Vector::<2>::new(0.0, 0.5), Vector::<2>::new(0.0, 0.5 - dz)];
         // Exact equilibrium of a barotropic fluid: Φ(ρ) − g·x is constant (Newton on Φ,
         // dΦ/dρ = c²/ρ, from the upper particle at half depth).
@@ -286,6 +344,48 @@ mod tests {
         // The pressure still holds the column: the momentum flux is the mean pressure.
         let mean = 0.5 * (f.p[0] + f.p[1]);
         assert!((balanced.momentum[1] + mean).abs() < 1e-3 * f.p[1]);
+    }
+
+    /// Water against air at one pressure and at rest: the contact's star states exchange no
+    /// mass, for a fixed or a moving interface, where the HLL average pumps ½ S Δρ across.
+    /// And F(U, U) = F(U) for a mixed state.
+    #[test]
+    fn two_fluid_contact_at_rest_exchanges_no_mass() {
+        use crate::physics::mixture::Mixture;
+        let m = Mixture {
+            first: Tait::new(1000.0, 30.0, 7.0, 0.0),
+            second: Linear::new(1.0, 60.0, 0.0),
+        };
+        let n = Vector::<2>::new(1.0, 0.0);
+        let p = 500.0;
+        let water = RiemannState {
+            rho: m.density_at(p, 1.0).unwrap(),
+            v: Vector::<2>::new(0.0, 0.3),
+            y: 1.0,
+        };
+        let air = RiemannState {
+            rho: m.density_at(p, 0.0).unwrap(),
+            v: Vector::<2>::new(0.0, -0.2),
+            y: 0.0,
+        };
+        let (mass, momentum) = hllc_ale(&m, &water, &air, &n, 0.0);
+        assert!(mass.abs() < 1e-9, "mass flux {mass}");
+        assert!((momentum[0] - p).abs() < 1e-9 * p, "{momentum}");
+        assert!(momentum[1].abs() < 1e-9);
+        let single = Tait::new(1000.0, 30.0, 7.0, 0.0);
+        let (hll, _) = hllc_ale(&single, &water, &RiemannState { y: 1.0, ..air }, &n, 0.0);
+        assert!(hll.abs() > 1e3, "the HLL average pumps {hll}");
+        // Consistency for a mixed state moving through a moving interface.
+        let mixed = RiemannState {
+            rho: m.rest_density(0.3),
+            v: Vector::<2>::new(1.5, -0.4),
+            y: 0.3,
+        };
+        let (mass, momentum) = hllc_ale(&m, &mixed, &mixed, &n, 0.7);
+        let pm = m.state(mixed.rho, 0.3).p;
+        assert!((mass - mixed.rho * 0.8).abs() < 1e-9 * mixed.rho);
+        let exact = mixed.v * (mixed.rho * 0.8) + n * pm;
+        assert!((momentum - exact).norm() < 1e-9 * (pm.abs() + mixed.rho));
     }
 
     #[test]

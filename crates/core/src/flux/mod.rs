@@ -12,7 +12,7 @@ pub use hllc::{HllcFlux, HllcScratch, RiemannState, hllc_ale};
 pub use muscl::{FirstOrder, Limiter, Minmod, VanLeer, limited_slope};
 
 use crate::Vector;
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 
 /// Mass and momentum exchanged by one pair, G_ij·A_ij.
@@ -63,7 +63,7 @@ pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
     type Scratch: Default + Send + Sync;
     /// Fills `scratch` once per stage, after the slopes, when `fields.dt` is known. Positions
     /// `x`, gravity `gravity`.
-    fn prepare<E: EquationOfState>(
+    fn prepare<E: Material>(
         &self,
         eos: &E,
         fields: &Fields<D>,
@@ -78,7 +78,7 @@ pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
     }
     /// G_ij·A_ij for the pair (i, j) with `rij` = x_i − x_j and `a` = A_ij; i is the left state.
     #[allow(clippy::too_many_arguments)]
-    fn pair_flux<E: EquationOfState>(
+    fn pair_flux<E: Material>(
         &self,
         eos: &E,
         fields: &Fields<D>,

@@ -1,6 +1,7 @@
 //! MUSCL reconstruction of primitive variables at the pair midpoint (docs/theory.md §4.2).
 
 use crate::Vector;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 
 /// A slope limiter L(a, b) (zero when ab ≤ 0); `FirstOrder` switches reconstruction off.
@@ -75,6 +76,14 @@ pub fn limited_slope<L: Limiter>(projected: f64, delta: f64) -> f64 {
 #[inline(always)]
 pub fn at_surface<const D: usize>(f: &Fields<D>, i: usize, j: usize, surface_lambda: f64) -> bool {
     f.lambda[i] < surface_lambda || f.lambda[j] < surface_lambda
+}
+
+/// Whether the pair (i, j) straddles a two-fluid interface (their mass fractions differ), where
+/// both fluxes fall back to first order: a density slope across a 1000:1 jump means nothing for
+/// either fluid (docs/theory.md §13.2). Always false for a single fluid (folded at compile time).
+#[inline(always)]
+pub fn at_interface<M: Material, const D: usize>(f: &Fields<D>, i: usize, j: usize) -> bool {
+    M::MIXTURE && f.y[i] != f.y[j]
 }
 
 /// (ρ, v) of particle `k` reconstructed towards the midpoint of its pair with `other`, where

@@ -15,6 +15,8 @@ pub struct Diagnostics<const D: usize> {
     pub step: u64,
     /// Σ ωρ.
     pub mass: f64,
+    /// Σ ωρY, the mass of fluid 1 (two-fluid cases only).
+    pub first_fluid_mass: Option<f64>,
     /// Σ ωρv.
     pub momentum: Vector<D>,
     /// Σ ½ωρ|v|².
@@ -43,17 +45,21 @@ impl<const D: usize> Diagnostics<D> {
         } else {
             self.angular_momentum.to_vec()
         };
-        vec![
-            ("mass", vec![self.mass]),
-            ("momentum", self.momentum.iter().copied().collect()),
-            ("kinetic_energy", vec![self.kinetic]),
-            ("energy", vec![self.energy]),
-            ("rho_min", vec![self.rho_min]),
-            ("rho_max", vec![self.rho_max]),
-            ("angular_momentum", angular),
-            ("r_max", vec![self.r_max]),
-            ("aspect_ratio", vec![self.aspect_ratio]),
-        ]
+        let first_fluid = self.first_fluid_mass.map(|m| ("first_fluid_mass", vec![m]));
+        [("mass", vec![self.mass])]
+            .into_iter()
+            .chain(first_fluid)
+            .chain([
+                ("momentum", self.momentum.iter().copied().collect()),
+                ("kinetic_energy", vec![self.kinetic]),
+                ("energy", vec![self.energy]),
+                ("rho_min", vec![self.rho_min]),
+                ("rho_max", vec![self.rho_max]),
+                ("angular_momentum", angular),
+                ("r_max", vec![self.r_max]),
+                ("aspect_ratio", vec![self.aspect_ratio]),
+            ])
+            .collect()
     }
 }
 

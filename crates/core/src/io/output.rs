@@ -3,9 +3,11 @@
 //! Layout (documented in the README):
 //! - root attributes `case_toml` (resolved case text), `case_name`, `dimension`, `version`;
 //! - `/output/NNNNNN` per output time, attributes `time`, `step`, datasets `x` (N×d), `v` (N×d),
-//!   `rho`, `p`, `omega`, `m`, `id`, `kind`, rows in ascending id;
+//!   `rho`, `p`, `omega`, `m`, `id`, `kind`, rows in ascending id; two-fluid runs add `y` (mass
+//!   fraction of the first material) and `alpha` (its volume fraction);
 //! - `/diagnostics/{time, step, mass, momentum (n×d), kinetic_energy, energy, rho_min, rho_max,
-//!   angular_momentum (n in 2D, n×3 in 3D), r_max, aspect_ratio}`, one row per output.
+//!   angular_momentum (n in 2D, n×3 in 3D), r_max, aspect_ratio}` (two-fluid runs:
+//!   `first_fluid_mass` after `mass`), one row per output.
 //!
 //! The file is flushed after every output, so a run that stops early leaves every completed
 //! output readable.
@@ -41,6 +43,8 @@ pub struct OutputFile {
     dimension: usize,
     frames: Vec<(String, f64, usize)>,
     rows: Vec<Row>,
+    /// Whether the frames hold `y` and `alpha` (two fluids).
+    mixture: bool,
 }
 
 impl OutputFile {
@@ -90,6 +94,7 @@ impl OutputFile {
             dimension,
             frames: Vec::new(),
             rows: Vec::new(),
+            mixture: false,
         })
     }
 
@@ -164,6 +169,12 @@ impl OutputFile {
         write1("p", scalars(&|i| pressure[i]))?;
         write1("omega", scalars(&|i| p.omega[i]))?;
         write1("m", scalars(&|i| p.mass(i)))?;
+        self.mixture = sim.is_mixture();
+        if self.mixture {
+            let alpha = sim.volume_fraction();
+            write1("y", scalars(&|i| p.y[i]))?;
+            write1("alpha", scalars(&|i| alpha[i]))?;
+        }
         let ids = Array1::from_iter(order.iter().map(|&i| p.id[i]));
         group.new_dataset_builder().with_data(&ids).create("id")?;
         let kinds = Array1::from_iter(order.iter().map(|&i| p.kind[i] as u8));
@@ -242,7 +253,8 @@ impl OutputFile {
                 "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n",
                 item("v", &format!("{n} {d}"), "Float", 8)
             ));
-            for field in ["rho", "p", "omega", "m"] {
+            let fractions: &[&str] = if self.mixture { &["y", "alpha"] } else { &[] };
+            for field in ["rho", "p", "omega", "m"].iter().chain(fractions) {
                 xml.push_str(&format!(
                     "    <Attribute Name=\"{field}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
                     item(field, &n.to_string(), "Float", 8)
@@ -290,6 +302,10 @@ pub struct Frame {
     pub id: Vec<u64>,
     /// Particle kinds.
     pub kind: Vec<u8>,
+    /// Mass fractions Y of the first material (two-fluid runs only).
+    pub y: Option<Vec<f64>>,
+    /// Volume fractions α of the first material (two-fluid runs only).
+    pub alpha: Option<Vec<f64>>,
 }
 
 /// A run file opened for reading (files written by [`OutputFile`], from the CLI or Python).
@@ -393,6 +409,8 @@ impl RunFile {
                 .dataset("kind")
                 .and_then(|d| d.read_raw::<u8>())
                 .map_err(|e| self.error(e))?,
+            y: g.link_exists("y").then(|| f64s("y")).transpose()?,
+            alpha: g.link_exists("alpha").then(|| f64s("alpha")).transpose()?,
         })
     }
 

@@ -34,6 +34,8 @@ pub struct Particles<const D: usize> {
     pub id: Vec<u64>,
     /// Particle kinds.
     pub kind: Vec<ParticleKind>,
+    /// Mass fraction Y of fluid 1 (two-fluid cases only; empty for one fluid).
+    pub y: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -62,6 +64,11 @@ impl<const D: usize> Particles<D> {
         self.kind.partition_point(|&k| k == ParticleKind::Fluid)
     }
 
+    /// Y of particle `i` (1 for a single fluid).
+    pub fn mass_fraction(&self, i: usize) -> f64 {
+        self.y.get(i).copied().unwrap_or(1.0)
+    }
+
     /// Mass m_i = ω_i ρ_i.
     pub fn mass(&self, i: usize) -> f64 {
         self.omega[i] * self.rho[i]
@@ -79,6 +86,9 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.omega, order);
         apply(&mut self.id, order);
         apply(&mut self.kind, order);
+        if !self.y.is_empty() {
+            apply(&mut self.y, order);
+        }
     }
 
     /// Indices that visit the particles in ascending id (for output in a stable order).

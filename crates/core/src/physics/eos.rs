@@ -19,6 +19,11 @@ pub trait EquationOfState: Copy + Send + Sync + 'static {
     fn energy(&self, rho: f64) -> f64;
     /// Reference density ρ0 (used for lattice set-up and diagnostics scales).
     fn reference_density(&self) -> f64;
+    /// (c, q) where the law is linear, p = c² ρ + q: two linear fluids in pressure
+    /// equilibrium close in closed form (crate::physics::mixture).
+    fn linear(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// Integer exponents are common (Tait γ = 7) and `powi` is several times cheaper than `powf`.
@@ -137,6 +142,9 @@ impl EquationOfState for Linear {
     fn enthalpy(&self, rho: f64) -> f64 {
         self.c0 * self.c0 * (rho / self.rho0).ln()
     }
+    fn linear(&self) -> Option<(f64, f64)> {
+        Some((self.c0, self.p0 - self.c0 * self.c0 * self.rho0))
+    }
     fn energy(&self, rho: f64) -> f64 {
         let c2 = self.c0 * self.c0;
         (self.p0 - c2 * self.rho0) * (1.0 / self.rho0 - 1.0 / rho) + c2 * (rho / self.rho0).ln()
@@ -192,6 +200,59 @@ impl EquationOfState for IdealGas {
     }
     fn reference_density(&self) -> f64 {
         self.rho0
+    }
+}
+
+/// A law chosen at run time: the fluids of a two-fluid case, so that every pair of laws shares
+/// one compiled scheme (crate::physics::mixture; a one-fluid scheme is compiled for its own law).
+#[derive(Clone, Copy, Debug)]
+pub enum Eos {
+    /// Tait / Cole.
+    Tait(Tait),
+    /// Linear (stiffened).
+    Linear(Linear),
+    /// Isentropic ideal gas.
+    IdealGas(IdealGas),
+}
+
+/// Calls `$body` with `$e` bound to the law inside `$eos`.
+macro_rules! with_law {
+    ($eos:expr, $e:ident => $body:expr) => {
+        match $eos {
+            Eos::Tait($e) => $body,
+            Eos::Linear($e) => $body,
+            Eos::IdealGas($e) => $body,
+        }
+    };
+}
+
+impl EquationOfState for Eos {
+    #[inline]
+    fn pressure(&self, rho: f64) -> f64 {
+        with_law!(self, e => e.pressure(rho))
+    }
+    #[inline]
+    fn sound_speed(&self, rho: f64) -> f64 {
+        with_law!(self, e => e.sound_speed(rho))
+    }
+    #[inline]
+    fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
+        with_law!(self, e => e.pressure_and_sound_speed(rho))
+    }
+    fn density(&self, p: f64) -> Option<f64> {
+        with_law!(self, e => e.density(p))
+    }
+    fn enthalpy(&self, rho: f64) -> f64 {
+        with_law!(self, e => e.enthalpy(rho))
+    }
+    fn energy(&self, rho: f64) -> f64 {
+        with_law!(self, e => e.energy(rho))
+    }
+    fn reference_density(&self) -> f64 {
+        with_law!(self, e => e.reference_density())
+    }
+    fn linear(&self) -> Option<(f64, f64)> {
+        with_law!(self, e => e.linear())
     }
 }
 

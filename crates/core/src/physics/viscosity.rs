@@ -2,7 +2,8 @@
 //!
 //!   d(m_i v_i)/dt += Σ_j ω_i ω_j (μ_i + μ_j) (r_ij·∇_i W_ij) / (r_ij² + 0.01 h²) (v_i − v_j),
 //!
-//! with μ = ρ ν for the case's kinematic viscosity ν, each pair term divided by ½(κ_i + κ_j),
+//! with μ = ρ ν for the case's kinematic viscosity ν (with two fluids the mixture's μ,
+//! crate::physics::mixture), each pair term divided by ½(κ_i + κ_j),
 //! the discrete normalisation of the operator (see `Viscosity::add`). The pair term is antisymmetric, so
 //! momentum is conserved to round-off, and r_ij·∇_i W_ij < 0 makes it dissipate kinetic energy.
 //! It is second-order accurate for the Laplacian on a regular set and does not need
@@ -15,6 +16,7 @@
 
 use crate::Vector;
 use crate::particles::neighbours::NeighbourList;
+use crate::physics::mixture::Material;
 use crate::scheme::fields::Fields;
 use rayon::prelude::*;
 
@@ -23,16 +25,17 @@ use rayon::prelude::*;
 /// doi:10.1006/jcph.1997.5776, for the kinematic viscosity ν [m²/s] (docs/theory.md §8).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Viscosity {
-    /// ν.
-    pub nu: f64,
+    /// ν of fluid 1 and fluid 2 (a single fluid reads only the first).
+    pub nu: [f64; 2],
 }
 
 impl Viscosity {
     /// Adds the viscous momentum rates of the first `fluid` particles to `momentum`; the
     /// regularisation 0.01 h² keeps the term finite for close pairs. Each pair term is divided
     /// by the mean of its members' discrete normalisations κ (docs/theory.md (8.3)); `kappa` is
-    /// their storage, kept by the caller between stages.
-    pub fn add<const D: usize>(
+    /// their storage, kept by the caller between stages. `M` is the scheme's material: a
+    /// mixture's μ is read from `f.mu`.
+    pub fn add<M: Material, const D: usize>(
         &self,
         h: f64,
         omega: &[f64],
@@ -63,7 +66,11 @@ impl Viscosity {
                 let j = nb.j as usize;
                 // rij·∇W_ij is the same from either end (both flip).
                 let r_dot_grad = nb.rij.dot(&nb.grad());
-                let mu = self.nu * (f.rho[i] + f.rho[j]);
+                let mu = if M::MIXTURE {
+                    f.mu[i] + f.mu[j]
+                } else {
+                    self.nu[0] * (f.rho[i] + f.rho[j])
+                };
                 (f.v[i] - f.v[j])
                     * (omega[j] * mu * r_dot_grad / ((nb.rij.norm_squared() + eta2) * norm))
             };
@@ -79,8 +86,8 @@ impl Viscosity {
         });
     }
 
-    /// The viscous step limit Δt ≤ 0.125 h²/ν (Morris et al. 1997).
+    /// The viscous step limit Δt ≤ 0.125 h²/ν (Morris et al. 1997), for the larger ν.
     pub fn step_limit(&self, h: f64) -> f64 {
-        0.125 * h * h / self.nu
+        0.125 * h * h / self.nu[0].max(self.nu[1])
     }
 }

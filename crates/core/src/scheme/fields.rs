@@ -36,13 +36,24 @@ pub struct Fields<const D: usize> {
     /// Renormalised velocity divergence D^R·v = tr(grad v), for every flux (the Lagrangian
     /// part of the volume equation, docs/theory.md (1.7)).
     pub div_v: Vec<f64>,
+    /// Mass fraction Y of fluid 1 (two fluids only; empty for one).
+    pub y: Vec<f64>,
+    /// Volume fraction α of fluid 1 from pressure equilibrium (two fluids only).
+    pub alpha: Vec<f64>,
+    /// Dynamic viscosity μ of the mixture (two viscous fluids only).
+    pub mu: Vec<f64>,
+    /// Two fluids only: each wall particle's pressure extrapolated from each fluid's
+    /// neighbours alone (index w − first wall), so that a fluid particle meets its own fluid's
+    /// wall pressure, not one averaged with the other fluid's (crate::boundary::walls).
+    pub wall_pressures: Vec<[f64; 2]>,
     /// The step size of the stage being evaluated (known before the fluxes, docs/theory.md §1.6).
     pub dt: f64,
 }
 
 impl<const D: usize> Fields<D> {
-    /// Resizes every array to `n` particles (values are overwritten by the passes).
-    pub fn resize(&mut self, n: usize, with_gradients: bool) {
+    /// Resizes every array to `n` particles (values are overwritten by the passes); the slopes
+    /// only `with_gradients`, Y, α and μ only for a `mixture` (μ only if `viscous` too).
+    pub fn resize(&mut self, n: usize, with_gradients: bool, mixture: bool, viscous: bool) {
         self.rho.resize(n, 0.0);
         self.v.resize(n, Vector::<D>::zeros());
         self.v0.resize(n, Vector::<D>::zeros());
@@ -56,5 +67,16 @@ impl<const D: usize> Fields<D> {
         let g = if with_gradients { n } else { 0 };
         self.grad_rho.resize(g, Vector::<D>::zeros());
         self.grad_v.resize(g, Matrix::<D>::zeros());
+        let m = if mixture { n } else { 0 };
+        self.y.resize(m, 1.0);
+        self.alpha.resize(m, 1.0);
+        self.mu.resize(if viscous { m } else { 0 }, 0.0);
+    }
+
+    /// Y of particle `i`: 1 (all fluid 1) for a single fluid, whose arrays hold no Y. With
+    /// `M::MIXTURE` known at compile time the test folds away.
+    #[inline(always)]
+    pub fn mass_fraction<M: crate::physics::mixture::Material>(&self, i: usize) -> f64 {
+        if M::MIXTURE { self.y[i] } else { 1.0 }
     }
 }

@@ -15,7 +15,7 @@ use crate::flux::{NumericalFlux, PairFlux};
 use crate::operators::kernel::{Kernel, SmoothingKernel};
 use crate::operators::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
 use crate::particles::neighbours::{NeighbourList, PairSlots};
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::physics::viscosity::Viscosity;
 use crate::scheme::fields::Fields;
 use crate::time::integrators::{Rates, State};
@@ -74,11 +74,12 @@ pub struct Physics<const D: usize> {
     pub viscosity: Option<Viscosity>,
 }
 
-/// The fluid right-hand side for kernel `K`, EOS `E`, flux `F` and pair gradient `A`.
+/// The fluid right-hand side for kernel `K`, material `E` (one equation of state, or two
+/// fluids in pressure equilibrium, crate::physics::mixture), flux `F` and pair gradient `A`.
 pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
     /// Kernel bound to h.
     pub kernel: SmoothingKernel<K, D>,
-    /// Equation of state.
+    /// Equation of state (or the two of a mixture).
     pub eos: E,
     /// Numerical flux.
     pub flux: F,
@@ -94,7 +95,7 @@ pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
 impl<K, E, F, A, const D: usize> FluidScheme<K, E, F, A, D>
 where
     K: Kernel,
-    E: EquationOfState,
+    E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,
 {
@@ -151,7 +152,7 @@ where
         let out = self.evaluate_with(
             &extended, &walls, domain, transport, ws, scratch, rates, dt_rule,
         );
-        rates.resize(state.len());
+        rates.resize(state.len(), E::MIXTURE);
         (ws.walls, ws.extended) = (walls, extended);
         out
     }
@@ -207,9 +208,18 @@ where
                 (kernel.value(r), kernel.gradient_over_r(r))
             });
         ws.omega.clone_from(&state.omega);
-        ws.fields.resize(n, F::NEEDS_GRADIENTS);
-        self.equation_of_state(state, &mut ws.fields);
+        let viscous = self.body.viscosity.is_some();
+        ws.fields.resize(n, F::NEEDS_GRADIENTS, E::MIXTURE, viscous);
+        self.equation_of_state(state, fluid, &mut ws.fields);
         walls.extrapolate(&self.eos, &ws.neighbours, self.body.gravity, &mut ws.fields);
+        if let (true, Some(viscosity)) = (E::MIXTURE, &self.body.viscosity) {
+            // The mixture's μ, walls included (their row sums read it like the fluid's).
+            let f = &mut ws.fields;
+            let (rho, y) = (&f.rho, &f.y);
+            f.mu.par_iter_mut().enumerate().for_each(|(i, mu)| {
+                *mu = self.eos.dynamic_viscosity(rho[i], y[i], viscosity.nu);
+            });
+        }
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
         let c_geom = self.gradients(state, ws, 0..n, false);
         if walls.has_ghosts() {
@@ -253,7 +263,7 @@ where
         }
         info.dt_rho = self.rates(state, walls, ws, scratch, rates, fluid);
         if let Some(viscosity) = &self.body.viscosity {
-            viscosity.add(
+            viscosity.add::<E, D>(
                 self.kernel.h(),
                 &state.omega,
                 &ws.fields,
@@ -265,16 +275,36 @@ where
         (info, dt)
     }
 
-    fn equation_of_state(&self, state: &State<D>, f: &mut Fields<D>) {
-        f.rho
+    /// ρ, v, p and c of every particle (the walls' are overwritten by their extrapolation);
+    /// with two fluids also Y = ωρ̃₁/ωρ and the closure's α of the `fluid` particles.
+    fn equation_of_state(&self, state: &State<D>, fluid: usize, f: &mut Fields<D>) {
+        let per_particle = f
+            .rho
             .par_iter_mut()
             .zip(f.v.par_iter_mut())
             .zip(f.p.par_iter_mut().zip(f.c.par_iter_mut()))
-            .enumerate()
-            .for_each(|(i, ((rho, v), (p, c)))| {
-                *rho = state.mass[i] / state.omega[i];
-                *v = state.momentum[i] / state.mass[i];
-                (*p, *c) = self.eos.pressure_and_sound_speed(*rho);
+            .enumerate();
+        let primitive = |i: usize, rho: &mut f64, v: &mut Vector<D>| {
+            *rho = state.mass[i] / state.omega[i];
+            *v = state.momentum[i] / state.mass[i];
+        };
+        if !E::MIXTURE {
+            per_particle.for_each(|(i, ((rho, v), (p, c)))| {
+                primitive(i, rho, v);
+                (*p, *c) = self.eos.state(*rho, 1.0).pair();
+            });
+            return;
+        }
+        per_particle
+            .zip(f.y.par_iter_mut().zip(f.alpha.par_iter_mut()))
+            .for_each(|((i, ((rho, v), (p, c))), (y, alpha))| {
+                primitive(i, rho, v);
+                if i < fluid {
+                    *y = state.partial[i] / state.mass[i];
+                    let closed = self.eos.state(*rho, *y);
+                    (*p, *c) = closed.pair();
+                    *alpha = closed.alpha;
+                }
             });
     }
 
@@ -417,7 +447,7 @@ where
         let a = wall_gradient(walls, &f.b, i, w, grad);
         let ww = omega[i] * omega[w];
         let ale = (f.v0[i] - f.v[i] + walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
-        let p = walls.pressure(f, i, w);
+        let p = walls.pressure::<E>(f, i, w);
         (
             PairFlux {
                 mass: 0.0,
@@ -430,7 +460,9 @@ where
     /// The rates of the `fluid` first particles from the exchanges of their rows (read from
     /// `Workspace::exchange` for an antisymmetric pair gradient, computed here otherwise), the
     /// Lagrangian part of the volume equation (docs/theory.md (1.7)) and the body forces;
-    /// returns the positivity limit Δt_ρ. The walls' rates are zero.
+    /// returns the positivity limit Δt_ρ. With two fluids each pair's mass flux carries the
+    /// mass fraction of the particle it leaves (docs/theory.md §13.2), so that ωρ̃₁ is
+    /// conserved pair by pair and a particle keeps 0 ≤ Y ≤ 1. The walls' rates are zero.
     fn rates(
         &self,
         state: &State<D>,
@@ -440,10 +472,13 @@ where
         rates: &mut Rates<D>,
         fluid: usize,
     ) -> f64 {
-        rates.resize(state.len());
+        rates.resize(state.len(), E::MIXTURE);
         rates.mass[fluid..].fill(0.0);
         rates.omega[fluid..].fill(0.0);
         rates.momentum[fluid..].fill(Vector::<D>::zeros());
+        if E::MIXTURE {
+            rates.partial[fluid..].fill(0.0);
+        }
         let (nl, f, omega) = (&ws.neighbours, &ws.fields, &state.omega);
         let gravity = self.body.gravity;
         rates
@@ -451,57 +486,74 @@ where
             .par_iter_mut()
             .zip(f.v0.par_iter())
             .for_each(|(dx, v0)| *dx = *v0);
-        rates.mass[..fluid]
+        // (d(ωρ), d(ωρv), dω, d(ωρ̃₁), Δt_ρ) of particle i.
+        let one = |i: usize| -> (f64, Vector<D>, f64, f64, f64) {
+            let mut m = 0.0;
+            let mut partial = 0.0;
+            let mut outflow = 0.0;
+            let mut q = Vector::<D>::zeros();
+            let mut ale = 0.0;
+            let mut add = |j: usize, (flux, vol): (PairFlux<D>, f64)| {
+                m -= flux.mass;
+                if E::MIXTURE {
+                    let upwind = if flux.mass >= 0.0 { i } else { j };
+                    partial -= f.y[upwind] * flux.mass;
+                }
+                outflow += flux.mass.max(0.0);
+                q -= flux.momentum;
+                ale += vol;
+            };
+            if A::ANTISYMMETRIC {
+                nl.for_each_pair(i, &ws.exchange, |nb, (flux, vol), lower| {
+                    let j = nb.j as usize;
+                    add(j, if lower { (flux, vol) } else { (-flux, -vol) })
+                });
+            } else {
+                for nb in nl.fluid_neighbours(i) {
+                    let j = nb.j as usize;
+                    add(
+                        j,
+                        self.exchange(omega, f, scratch, i, j, &nb.rij, &nb.grad()),
+                    );
+                }
+            }
+            for nb in nl.wall_neighbours(i) {
+                let (flux, vol) = self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad());
+                q -= flux.momentum;
+                ale += vol;
+            }
+            if let Some(g) = gravity {
+                q += g * state.mass[i];
+            }
+            let dt_rho = if outflow > 0.0 {
+                state.mass[i] / outflow
+            } else {
+                f64::INFINITY
+            };
+            (m, q, omega[i] * f.div_v[i] + ale, partial, dt_rho)
+        };
+        let per_particle = rates.mass[..fluid]
             .par_iter_mut()
             .zip(rates.momentum[..fluid].par_iter_mut())
             .zip(rates.omega[..fluid].par_iter_mut())
-            .enumerate()
-            .map(|(i, ((dm, dq), dw))| {
-                let mut m = 0.0;
-                let mut outflow = 0.0;
-                let mut q = Vector::<D>::zeros();
-                let mut ale = 0.0;
-                let mut add = |(flux, vol): (PairFlux<D>, f64)| {
-                    m -= flux.mass;
-                    outflow += flux.mass.max(0.0);
-                    q -= flux.momentum;
-                    ale += vol;
-                };
-                if A::ANTISYMMETRIC {
-                    nl.for_each_pair(i, &ws.exchange, |_, (flux, vol), lower| {
-                        add(if lower { (flux, vol) } else { (-flux, -vol) })
-                    });
-                } else {
-                    for nb in nl.fluid_neighbours(i) {
-                        add(self.exchange(
-                            omega,
-                            f,
-                            scratch,
-                            i,
-                            nb.j as usize,
-                            &nb.rij,
-                            &nb.grad(),
-                        ));
-                    }
-                }
-                for nb in nl.wall_neighbours(i) {
-                    let (flux, vol) =
-                        self.wall_exchange(omega, walls, f, i, nb.j as usize, &nb.grad());
-                    q -= flux.momentum;
-                    ale += vol;
-                }
-                *dm = m;
-                *dq = q;
-                if let Some(g) = gravity {
-                    *dq += g * state.mass[i];
-                }
-                *dw = omega[i] * f.div_v[i] + ale;
-                if outflow > 0.0 {
-                    state.mass[i] / outflow
-                } else {
-                    f64::INFINITY
-                }
-            })
-            .reduce(|| f64::INFINITY, f64::min)
+            .enumerate();
+        if E::MIXTURE {
+            per_particle
+                .zip(rates.partial[..fluid].par_iter_mut())
+                .map(|((i, ((dm, dq), dw)), dp)| {
+                    let dt_rho;
+                    (*dm, *dq, *dw, *dp, dt_rho) = one(i);
+                    dt_rho
+                })
+                .reduce(|| f64::INFINITY, f64::min)
+        } else {
+            per_particle
+                .map(|(i, ((dm, dq), dw))| {
+                    let dt_rho;
+                    (*dm, *dq, *dw, _, dt_rho) = one(i);
+                    dt_rho
+                })
+                .reduce(|| f64::INFINITY, f64::min)
+        }
     }
 }

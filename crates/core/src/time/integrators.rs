@@ -5,7 +5,8 @@
 use crate::Vector;
 use rayon::prelude::*;
 
-/// The integrated variables: positions, weights ω, masses ωρ and momenta ωρv.
+/// The integrated variables: positions, weights ω, masses ωρ and momenta ωρv, and with two
+/// fluids the partial masses ωρ̃₁ of fluid 1.
 #[derive(Clone, Debug, Default)]
 pub struct State<const D: usize> {
     /// Positions (not wrapped into periodic boxes during a step).
@@ -16,6 +17,8 @@ pub struct State<const D: usize> {
     pub mass: Vec<f64>,
     /// Momenta ωρv.
     pub momentum: Vec<Vector<D>>,
+    /// Partial masses ωρ̃₁ = Y ωρ of fluid 1 (two fluids; empty for one).
+    pub partial: Vec<f64>,
 }
 
 /// Time derivatives of a [`State`].
@@ -29,15 +32,18 @@ pub struct Rates<const D: usize> {
     pub mass: Vec<f64>,
     /// d(ωρv)/dt.
     pub momentum: Vec<Vector<D>>,
+    /// d(ωρ̃₁)/dt (two fluids; empty for one).
+    pub partial: Vec<f64>,
 }
 
 impl<const D: usize> Rates<D> {
-    /// Resizes to `n` particles.
-    pub fn resize(&mut self, n: usize) {
+    /// Resizes to `n` particles (`mixture`: with partial-mass rates).
+    pub fn resize(&mut self, n: usize, mixture: bool) {
         self.x.resize(n, Vector::<D>::zeros());
         self.omega.resize(n, 0.0);
         self.mass.resize(n, 0.0);
         self.momentum.resize(n, Vector::<D>::zeros());
+        self.partial.resize(if mixture { n } else { 0 }, 0.0);
     }
 }
 
@@ -67,6 +73,7 @@ impl<const D: usize> State<D> {
         self.omega.resize(n, 0.0);
         self.mass.resize(n, 0.0);
         self.momentum.resize(n, Vector::<D>::zeros());
+        self.partial.resize(base.partial.len(), 0.0);
         let bdt = b * dt;
         self.x
             .par_iter_mut()
@@ -79,6 +86,10 @@ impl<const D: usize> State<D> {
                 *m = a * base.mass[i] + b * stage.mass[i] + bdt * rates.mass[i];
                 *q = base.momentum[i] * a + (stage.momentum[i] + rates.momentum[i] * dt) * b;
             });
+        // The same arithmetic as the mass: a particle of pure fluid 1 keeps ωρ̃₁ = ωρ to the bit.
+        self.partial.par_iter_mut().enumerate().for_each(|(i, m)| {
+            *m = a * base.partial[i] + b * stage.partial[i] + bdt * rates.partial[i];
+        });
     }
 }
 
@@ -148,14 +159,15 @@ mod tests {
                     omega: vec![1.0],
                     mass: vec![1.0],
                     momentum: vec![Vector::<1>::zeros()],
+                    partial: Vec::new(),
                 };
                 let mut scratch = [State::default(), State::default()];
                 let mut rates = Rates::<1>::default();
-                rates.resize(1);
+                rates.resize(1, false);
                 let f = |s: &State<1>, r: &mut Rates<1>| r.mass[0] = -s.mass[0];
                 for _ in 0..n {
                     let mut first = Rates::<1>::default();
-                    first.resize(1);
+                    first.resize(1, false);
                     f(&u, &mut first);
                     integrator.step(&mut u, &mut scratch, &first, &mut rates, dt, f);
                 }

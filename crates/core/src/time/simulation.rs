@@ -7,7 +7,7 @@ use crate::io::diagnostics::{Diagnostics, Shape, deterministic_sum};
 use crate::operators::kernel::Kernel;
 use crate::operators::renormalisation::PairGradient;
 use crate::particles::Particles;
-use crate::physics::eos::EquationOfState;
+use crate::physics::mixture::Material;
 use crate::scheme::{FluidScheme, StageInfo, Workspace};
 use crate::time::integrators::{Integrator, Rates, State};
 use crate::time::step_size::{StepChoice, StepLimit, TimeStepControl};
@@ -29,10 +29,14 @@ pub trait Engine<const D: usize>: Send + Sync {
     ) -> (StageInfo, f64);
     /// Scratch space of the last evaluation (neighbours, fields).
     fn workspace(&self) -> &Workspace<D>;
-    /// Pressure p(ρ).
-    fn pressure(&self, rho: f64) -> f64;
-    /// Specific potential energy e(ρ).
-    fn specific_energy(&self, rho: f64) -> f64;
+    /// Whether the particles carry a mass fraction (two fluids).
+    fn mixture(&self) -> bool;
+    /// Pressure p(ρ, Y) (Y ignored by a single fluid).
+    fn pressure(&self, rho: f64, y: f64) -> f64;
+    /// Volume fraction α of fluid 1 at (ρ, Y).
+    fn volume_fraction(&self, rho: f64, y: f64) -> f64;
+    /// Specific potential energy e(ρ, Y).
+    fn specific_energy(&self, rho: f64, y: f64) -> f64;
     /// Smoothing length h.
     fn smoothing_length(&self) -> f64;
     /// Gravity, if the case has it.
@@ -57,7 +61,7 @@ struct SchemeEngine<K: Kernel, E, F: NumericalFlux<D>, A, const D: usize> {
 impl<K, E, F, A, const D: usize> Engine<D> for SchemeEngine<K, E, F, A, D>
 where
     K: Kernel,
-    E: EquationOfState,
+    E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,
 {
@@ -88,11 +92,17 @@ where
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
     }
-    fn pressure(&self, rho: f64) -> f64 {
-        self.scheme.eos.pressure(rho)
+    fn mixture(&self) -> bool {
+        E::MIXTURE
     }
-    fn specific_energy(&self, rho: f64) -> f64 {
-        self.scheme.eos.energy(rho)
+    fn pressure(&self, rho: f64, y: f64) -> f64 {
+        self.scheme.eos.state(rho, y).p
+    }
+    fn volume_fraction(&self, rho: f64, y: f64) -> f64 {
+        self.scheme.eos.state(rho, y).alpha
+    }
+    fn specific_energy(&self, rho: f64, y: f64) -> f64 {
+        self.scheme.eos.specific_energy(rho, y)
     }
     fn smoothing_length(&self) -> f64 {
         self.scheme.kernel.h()
@@ -113,7 +123,7 @@ where
 pub fn engine<K, E, F, A, const D: usize>(scheme: FluidScheme<K, E, F, A, D>) -> Box<dyn Engine<D>>
 where
     K: Kernel,
-    E: EquationOfState,
+    E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,
 {
@@ -398,6 +408,10 @@ impl<const D: usize> Simulation<D> {
         u.momentum.clear();
         u.momentum
             .extend(u.mass.iter().zip(&p.v).map(|(m, v)| v * *m));
+        // Y = 1 gives ωρ̃₁ = ωρ and Y = 0 gives 0 exactly: pure particles start pure.
+        u.partial.clear();
+        u.partial
+            .extend(u.mass.iter().zip(&p.y).map(|(m, y)| m * y));
     }
 
     fn store_state(&mut self) {
@@ -413,6 +427,10 @@ impl<const D: usize> Simulation<D> {
         p.v.par_iter_mut()
             .enumerate()
             .for_each(|(i, v)| *v = u.momentum[i] / u.mass[i]);
+        p.y.par_iter_mut()
+            .zip(u.partial.par_iter())
+            .zip(u.mass.par_iter())
+            .for_each(|((y, m1), m)| *y = m1 / m);
         // Walls have no state of their own: they show what the step's last evaluation
         // extrapolated onto them (crate::boundary::walls), so output and probes see the wall pressure.
         let fluid = p.fluid_count();
@@ -422,6 +440,9 @@ impl<const D: usize> Simulation<D> {
         if fluid < n && f.rho.len() >= n {
             p.rho[fluid..].copy_from_slice(&f.rho[fluid..n]);
             p.v[fluid..].copy_from_slice(&f.v[fluid..n]);
+            if !p.y.is_empty() {
+                p.y[fluid..].copy_from_slice(&f.y[fluid..n]);
+            }
         }
     }
 
@@ -440,6 +461,8 @@ impl<const D: usize> Simulation<D> {
                     (i, "density", u.mass[i] / u.omega[i])
                 } else if !u.momentum[i].iter().all(|c| c.is_finite()) {
                     (i, "velocity", u.momentum[i].norm() / u.mass[i])
+                } else if !u.partial.is_empty() && !valid_fraction(u, i) {
+                    (i, "mass fraction", u.partial[i] / u.mass[i])
                 } else {
                     (i, "position", u.x[i].norm())
                 }
@@ -465,10 +488,24 @@ impl<const D: usize> Simulation<D> {
 
     /// Pressure of every particle, in storage order.
     pub fn pressure(&self) -> Vec<f64> {
-        self.particles
-            .rho
-            .par_iter()
-            .map(|&r| self.engine.pressure(r))
+        let p = &self.particles;
+        (0..p.len())
+            .into_par_iter()
+            .map(|i| self.engine.pressure(p.rho[i], p.mass_fraction(i)))
+            .collect()
+    }
+
+    /// Whether the particles carry two fluids.
+    pub fn is_mixture(&self) -> bool {
+        self.engine.mixture()
+    }
+
+    /// Volume fraction α of fluid 1 of every particle, in storage order (1 for one fluid).
+    pub fn volume_fraction(&self) -> Vec<f64> {
+        let p = &self.particles;
+        (0..p.len())
+            .into_par_iter()
+            .map(|i| self.engine.volume_fraction(p.rho[i], p.mass_fraction(i)))
             .collect()
     }
 
@@ -511,22 +548,27 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
-    /// The surge front along `axis`: the largest coordinate of any fluid particle centre.
+    /// The surge front along `axis`: the largest coordinate of any fluid particle centre (with
+    /// two fluids, of any particle mostly of the first material, Y > ½).
     pub fn front(&self, axis: usize) -> f64 {
         let p = &self.particles;
-        p.x[..p.fluid_count()]
-            .par_iter()
-            .map(|x| x[axis])
+        (0..p.fluid_count())
+            .into_par_iter()
+            .filter(|&i| p.mass_fraction(i) > 0.5)
+            .map(|i| p.x[i][axis])
             .reduce(|| f64::NEG_INFINITY, f64::max)
     }
 
     /// Free-surface height on the vertical line (last axis) through the horizontal position
-    /// `at`: the highest fluid particle centre within h of the line; NaN where the line is dry.
+    /// `at`: the highest fluid particle centre within h of the line (with two fluids, of the
+    /// first material, Y > ½); NaN where the line is dry.
     pub fn surface_height(&self, at: &[f64]) -> f64 {
         let p = &self.particles;
         let h = self.engine.smoothing_length();
-        let top = p.x[..p.fluid_count()]
-            .par_iter()
+        let top = (0..p.fluid_count())
+            .into_par_iter()
+            .filter(|&i| p.mass_fraction(i) > 0.5)
+            .map(|i| p.x[i])
             .filter(|x| (0..D - 1).map(|a| (x[a] - at[a]).powi(2)).sum::<f64>() < h * h)
             .map(|x| x[D - 1])
             .reduce(|| f64::NEG_INFINITY, f64::max);
@@ -549,7 +591,11 @@ impl<const D: usize> Simulation<D> {
         let n = p.fluid_count();
         let m: Vec<f64> = (0..n).into_par_iter().map(|i| p.mass(i)).collect();
         let shape = Shape::of(&p.x[..n], &p.v[..n], &m);
-        let internal = deterministic_sum(n, |i| m[i] * self.engine.specific_energy(p.rho[i]));
+        let internal = deterministic_sum(n, |i| {
+            m[i] * self.engine.specific_energy(p.rho[i], p.mass_fraction(i))
+        });
+        let first_fluid_mass =
+            (!p.y.is_empty()).then(|| deterministic_sum(n, |i| p.omega[i] * p.rho[i] * p.y[i]));
         let potential = deterministic_sum(n, |i| -m[i] * g.dot(&p.x[i]));
         let (rho_min, rho_max) = p.rho[..n]
             .par_iter()
@@ -565,6 +611,7 @@ impl<const D: usize> Simulation<D> {
             time: self.time,
             step: self.step,
             mass: shape.mass,
+            first_fluid_mass,
             momentum: shape.momentum,
             kinetic: shape.kinetic,
             energy: shape.kinetic + internal + potential,
@@ -577,6 +624,13 @@ impl<const D: usize> Simulation<D> {
     }
 }
 
+/// 0 ≤ Y ≤ 1 up to round-off (the upwinded partial fluxes keep it there under Δt_ρ).
+fn valid_fraction<const D: usize>(u: &State<D>, i: usize) -> bool {
+    let (m1, m) = (u.partial[i], u.mass[i]);
+    let slack = 1e-12 * m;
+    m1.is_finite() && m1 >= -slack && m1 <= m + slack
+}
+
 fn valid<const D: usize>(u: &State<D>, i: usize) -> bool {
     let (m, w) = (u.mass[i], u.omega[i]);
     m > 0.0
@@ -586,4 +640,5 @@ fn valid<const D: usize>(u: &State<D>, i: usize) -> bool {
         && (m / w).is_finite()
         && u.momentum[i].iter().all(|c| c.is_finite())
         && u.x[i].iter().all(|c| c.is_finite())
+        && (u.partial.is_empty() || valid_fraction(u, i))
 }

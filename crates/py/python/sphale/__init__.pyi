@@ -85,6 +85,12 @@ class Simulation:
     @property
     def pressure(self) -> npt.NDArray[np.float64]: ...
     @property
+    def mass_fraction(self) -> Optional[npt.NDArray[np.float64]]:
+        """Y of the first [[material]] (two-fluid cases; None for one fluid)."""
+    @property
+    def volume_fraction(self) -> Optional[npt.NDArray[np.float64]]:
+        """α of the first [[material]] (two-fluid cases; None for one fluid)."""
+    @property
     def volume(self) -> npt.NDArray[np.float64]: ...
     @property
     def mass(self) -> npt.NDArray[np.float64]: ...

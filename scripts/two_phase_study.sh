@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The two-fluid cases (docs/validation/two_phase.md) at the case files' resolution, for both
+# fluxes: Rayleigh–Taylor (and its small-amplitude variant for the growth rate), lock exchange,
+# water–air dam break. Each run lands in runs/two_phase/<run>_<flux>/ (HDF5 + XDMF + monitor
+# CSV, log.txt beside); scripts/plot_two_phase.py measures and draws them.
+#
+#   bash scripts/two_phase_study.sh                                  # all eight runs
+#   bash scripts/two_phase_study.sh lock_exchange_gamma              # chosen runs
+#   THREADS=1 SET="resolution.dx=0.0025" OUT=runs/lock40 bash scripts/two_phase_study.sh …
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -p sphale-cli --quiet
+out=${OUT:-runs/two_phase}
+runs=(rayleigh_taylor rayleigh_taylor_linear lock_exchange dam_break_water_air)
+all=()
+for run in "${runs[@]}"; do
+    for flux in gamma hllc; do all+=("${run}_${flux}"); done
+done
+extra=()
+for item in ${SET:-}; do extra+=(--set "$item"); done
+labels=("$@")
+[ ${#labels[@]} -eq 0 ] && labels=("${all[@]}")
+for label in "${labels[@]}"; do
+    if [[ ! $label =~ ^(rayleigh_taylor|rayleigh_taylor_linear|lock_exchange|dam_break_water_air)_(gamma|hllc)$ ]]; then
+        echo "unknown run '$label': use <$(IFS='|'; echo "${runs[*]}")>_<gamma|hllc>" >&2
+        exit 2
+    fi
+    run=${BASH_REMATCH[1]} flux=${BASH_REMATCH[2]}
+    case=$run variant=()
+    if [ "$run" = rayleigh_taylor_linear ]; then
+        # The small-amplitude variant, to t = 3 (the linear range of the growth).
+        case=rayleigh_taylor
+        variant=(--set fluid.0.region.0.below.amplitude=-0.01 --set time.end=3.0 --set time.output_interval=0.05)
+    fi
+    mkdir -p "$out/$label"
+    echo "== $label"
+    ./target/release/sphale run "cases/$case.toml" --out "$out/$label" --quiet \
+        ${THREADS:+--threads $THREADS} --set scheme.flux="$flux" "${variant[@]}" ${extra[@]+"${extra[@]}"} 2>&1 \
+        | tee "$out/$label/log.txt"
+done
