@@ -4,7 +4,8 @@
   python3 scripts/plot_two_phase.py rayleigh_taylor RUN_DIR [--out plots]
       interface snapshots (particles coloured by α) at t = 1, 3, 5; the amplitude of the
       interface's first mode, a(t) = −2 Σ ω (1 − α) sin(2πx) / (box width) relative to t = 0,
-      and its growth rate fitted over its linear range against viscous linear theory,
+      and its growth rate (a(0) cosh(σt), the growth from rest) fitted over its linear range
+      against viscous linear theory,
       σ = √(A k g + ν²k⁴) − ν k²; the width of the mixed band (0.05 < α < 0.95) in layers
   python3 scripts/plot_two_phase.py lock_exchange RUN_DIR [--out plots]
       both fronts against time and their Froude numbers U/√(g'H) against Härtel et al.'s DNS
@@ -69,9 +70,12 @@ def rayleigh_taylor(run, out):
     a = np.abs(amplitude)
     # Linear range: from 2 a(0) (past the start-up) to a tenth of the wavelength.
     window = (a > 2.0 * a[0]) & (a < 0.1) & (times > 0.0)
-    sigma = np.polyfit(times[window], np.log(a[window]), 1)[0] if window.sum() >= 3 else float("nan")
+    # Started from rest, a displaced interface grows as a(0) cosh(σt), not a(0) e^(σt): fit
+    # arccosh(a/a(0)) = σt through the origin.
+    t_fit, y_fit = times[window], np.arccosh(np.maximum(a[window] / a[0], 1.0))
+    sigma = float(t_fit @ y_fit / (t_fit @ t_fit)) if window.sum() >= 3 else float("nan")
     print(f"growth rate σ = {sigma:.4f} (theory {theory:.4f}, {100 * (sigma / theory - 1):+.1f} %), "
-          f"fitted over {window.sum()} outputs")
+          f"a(0) cosh(σt) fitted over {window.sum()} outputs")
     dx = np.sqrt(np.median(next(iter(snaps.values()))["omega"])) if snaps else float("nan")
     for t, f in sorted(snaps.items()):
         print(f"t = {t}: mixed band {mixed_layers(f['x'], f['alpha'], dx, 1)} layers")
@@ -81,7 +85,7 @@ def rayleigh_taylor(run, out):
         ax.set_aspect("equal")
         ax.set_title(f"t = {t}")
     axes[-1].semilogy(times, a, label="sphale")
-    axes[-1].semilogy(times, a[0] * np.exp(theory * times), "k--", label=f"linear theory σ = {theory:.3f}")
+    axes[-1].semilogy(times, a[0] * np.cosh(theory * times), "k--", label=f"linear theory σ = {theory:.3f}")
     axes[-1].set_xlabel("t")
     axes[-1].set_ylabel("first-mode amplitude")
     axes[-1].legend()
