@@ -157,7 +157,7 @@ fn still_tank(flux: &str, t: f64, bound: f64) -> f64 {
     last / water_max.max(air_max)
 }
 
-/// The goal of CASES §5: max |v| < 1e-3 √(gH).
+/// The goal (docs/validation/two_phase.md): max |v| < 1e-3 √(gH).
 #[test]
 fn still_water_under_air_stays_at_rest_gamma() {
     still_tank("gamma", 5.0, 1e-3);
@@ -176,7 +176,7 @@ fn still_water_under_air_stays_at_rest_hllc() {
     );
 }
 
-/// CASES §5: to t = 20 √(H/g).
+/// The goal's full length: to t = 20 √(H/g).
 #[test]
 #[ignore = "long: 20 √(H/g) for both fluxes"]
 fn still_water_under_air_stays_at_rest_to_20_time_units() {

@@ -306,7 +306,7 @@ mod tests {
             check(&m, rho, y);
         }
 
-        /// Two linear laws: the closed form against bisection (SCHEME's check, here for both
+        /// Two linear laws: the closed form against bisection (the check of docs/theory.md §13.1, here for both
         /// pressure offsets K of either sign).
         #[test]
         fn linear_pair_closes(y in 0.001f64..0.999, squeeze in 0.95f64..1.05,
@@ -342,7 +342,7 @@ mod tests {
         assert!(gas.density_at(-10.0, 0.5).is_none());
     }
 
-    /// Wood's speed at α = ½ in water–air lies far below both fluids' (SCHEME §8).
+    /// Wood's speed at α = ½ in water–air lies far below both fluids' (docs/theory.md §13.1).
     #[test]
     fn wood_speed_dips_between_the_fluids() {
         let m = Mixture {
