@@ -93,14 +93,32 @@ def rayleigh_taylor(run, out):
     fig.savefig(out / "rayleigh_taylor.png", dpi=120)
 
 
+def front(x, dx, direction, gate=0.4, height=0.1):
+    """Distance from the gate to a current's nose: walking away from the gate in columns 2Δx
+    wide, the last column of an unbroken run whose depth of this fluid is at least 0.05 H
+    (a particle layer at H/Δx = 20). Lone particles thrown ahead do not count."""
+    width = 2.0 * dx
+    distance = direction * (x - gate)
+    columns = np.floor(distance[distance > 0.0] / width).astype(int)
+    depth = np.bincount(columns) * dx * dx / width if columns.size else np.zeros(0)
+    run = 0
+    while run < depth.size and depth[run] >= 0.05 * height:
+        run += 1
+    return run * width
+
+
 def lock_exchange(run, out):
     gp, height = 9.81 * 0.03, 0.1
     scale = math.sqrt(gp * height)
     rows = []
     for t, f in frames(run):
+        dx = math.sqrt(np.median(f["omega"]))
         x, fresh = f["x"][:, 0], f["alpha"] > 0.5
-        rows.append((t, x[fresh].max() - 0.4, 0.4 - x[~fresh].min()))
+        rows.append((t, front(x[fresh], dx, 1.0), front(x[~fresh], dx, -1.0),
+                     float(np.linalg.norm(f["v"], axis=1).max())))
     rows = np.array(rows)
+    for t, fresh, salt, vmax in rows:
+        print(f"t = {t:5.2f}  fresh front {fresh:.3f} m  salt front {salt:.3f} m  max |v| {vmax:.3f} m/s")
     with open(DATA / "hartel_2000_front_speeds_fluidity.csv") as fh:
         reference = {r["boundary"]: float(r["Fr_H"]) for r in csv.DictReader(l for l in fh if not l.startswith("#"))}
     for col, name in ((1, "fresh (top)"), (2, "salt (bottom)")):

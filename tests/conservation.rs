@@ -8,7 +8,9 @@ use sphale_core::Vector;
 use sphale_core::boundary::walls::Walls;
 use sphale_core::case::{AnySimulation, Case};
 use sphale_core::flux::{HllcFlux, VanLeer};
-use sphale_core::operators::kernel::{SmoothingKernel, WendlandC2, lattice_geometric_constant};
+use sphale_core::operators::kernel::{
+    AnyKernel, SmoothingKernel, WendlandC2, lattice_geometric_constant,
+};
 use sphale_core::operators::renormalisation::{OneSided, PairGradient, Symmetric};
 use sphale_core::physics::eos::Tait;
 use sphale_core::scheme::{FluidScheme, Physics};
@@ -161,8 +163,8 @@ proptest! {
 fn with_pair_gradient<A: PairGradient<2>>(seed: u64) -> Simulation<2> {
     let base = build(&case_text(EOS[0], FLUX[2]));
     let h = base.smoothing_length();
-    let scheme = FluidScheme::<WendlandC2, Tait, HllcFlux<VanLeer>, A, 2>::new(
-        SmoothingKernel::new(h),
+    let scheme = FluidScheme::<Tait, HllcFlux<VanLeer>, A, 2>::new(
+        AnyKernel::WendlandC2(SmoothingKernel::new(h)),
         Tait::new(RHO0, C0, 7.0, 0.0),
         HllcFlux::new(0.75),
         0.4,

@@ -14,12 +14,13 @@ use crate::flux::{
     FirstOrder, GammaFlux, GammaVariant, HllcFlux, Minmod, NumericalFlux, Transported, VanLeer,
 };
 use crate::operators::kernel::{
-    CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4, lattice_geometric_constant,
+    AnyKernel, CubicSpline, Kernel, SmoothingKernel, WendlandC2, WendlandC4,
+    lattice_geometric_constant,
 };
+use crate::operators::renormalisation::Symmetric;
 use crate::operators::renormalisation::lattice_surface_lambdas;
-use crate::operators::renormalisation::{Plain, Symmetric};
 use crate::particles::{ParticleKind, Particles};
-use crate::physics::eos::{Eos, EquationOfState, IdealGas, Linear, Tait};
+use crate::physics::eos::{Eos, IdealGas, Linear, Tait};
 use crate::physics::mixture::{Material, Mixture};
 use crate::physics::viscosity::Viscosity;
 use crate::scheme::{FluidScheme, Physics};
@@ -113,60 +114,7 @@ fn law(spec: &EosSpec) -> Eos {
     }
 }
 
-/// The one-time choice of the pair gradient. Two-fluid schemes are compiled renormalised
-/// only (validated): each further variant would add its own copy of every flux and kernel to
-/// the build.
-trait Assemble<const D: usize>: Material {
-    fn assemble<K: Kernel, F: NumericalFlux<D>>(
-        renormalised: bool,
-        kernel: SmoothingKernel<K, D>,
-        eos: Self,
-        flux: F,
-        clamp: f64,
-        body: Physics<D>,
-        walls: Walls<D>,
-    ) -> Box<dyn Engine<D>>;
-}
-
-impl<E: EquationOfState, const D: usize> Assemble<D> for E {
-    fn assemble<K: Kernel, F: NumericalFlux<D>>(
-        renormalised: bool,
-        kernel: SmoothingKernel<K, D>,
-        eos: Self,
-        flux: F,
-        clamp: f64,
-        body: Physics<D>,
-        walls: Walls<D>,
-    ) -> Box<dyn Engine<D>> {
-        if renormalised {
-            engine(FluidScheme::<K, E, F, Symmetric<D>, D>::new(
-                kernel, eos, flux, clamp, body, walls,
-            ))
-        } else {
-            engine(FluidScheme::<K, E, F, Plain<D>, D>::new(
-                kernel, eos, flux, clamp, body, walls,
-            ))
-        }
-    }
-}
-
-impl<const D: usize> Assemble<D> for Mixture<Eos, Eos> {
-    fn assemble<K: Kernel, F: NumericalFlux<D>>(
-        _renormalised: bool,
-        kernel: SmoothingKernel<K, D>,
-        eos: Self,
-        flux: F,
-        clamp: f64,
-        body: Physics<D>,
-        walls: Walls<D>,
-    ) -> Box<dyn Engine<D>> {
-        engine(FluidScheme::<K, Self, F, Symmetric<D>, D>::new(
-            kernel, eos, flux, clamp, body, walls,
-        ))
-    }
-}
-
-fn with_eos<const D: usize, E: Assemble<D>>(
+fn with_eos<const D: usize, E: Material>(
     case: &Case,
     eos: E,
     threads: Option<usize>,
@@ -178,11 +126,22 @@ fn with_eos<const D: usize, E: Assemble<D>>(
         max: vector(&s.domain.max),
         periodic: std::array::from_fn(|a| s.domain.periodic.as_ref().is_some_and(|p| p[a])),
     };
-    let (engine, transport) = match s.kernel.kind {
-        KernelKind::WendlandC2 => with_kernel::<D, WendlandC2, E>(case, eos, walls),
-        KernelKind::WendlandC4 => with_kernel::<D, WendlandC4, E>(case, eos, walls),
-        KernelKind::CubicSpline => with_kernel::<D, CubicSpline, E>(case, eos, walls),
+    let h = s.resolution.h_over_dx * s.resolution.dx;
+    let (kernel, transport) = match s.kernel.kind {
+        KernelKind::WendlandC2 => (
+            AnyKernel::WendlandC2(SmoothingKernel::new(h)),
+            transport::<D, WendlandC2>(case),
+        ),
+        KernelKind::WendlandC4 => (
+            AnyKernel::WendlandC4(SmoothingKernel::new(h)),
+            transport::<D, WendlandC4>(case),
+        ),
+        KernelKind::CubicSpline => (
+            AnyKernel::CubicSpline(SmoothingKernel::new(h)),
+            transport::<D, CubicSpline>(case),
+        ),
     };
+    let engine = with_scheme::<D, E>(case, eos, walls, kernel);
     let integrator = match s.integrator() {
         IntegratorKind::Euler => Integrator::ForwardEuler,
         IntegratorKind::SspRk2 => Integrator::SspRk2,
@@ -235,15 +194,11 @@ fn shifting<const D: usize, K: Kernel, W: ShiftWeight>(case: &Case, weight: W) -
     }
 }
 
-/// The kernel's scheme and the transport velocity (whose free-surface thresholds depend on
-/// the kernel).
-fn with_kernel<const D: usize, K: Kernel, E: Assemble<D>>(
-    case: &Case,
-    eos: E,
-    walls: Walls<D>,
-) -> (Box<dyn Engine<D>>, Box<dyn TransportVelocity<D>>) {
+/// The transport velocity of the case (the free-surface thresholds of shifting depend on the
+/// kernel).
+fn transport<const D: usize, K: Kernel>(case: &Case) -> Box<dyn TransportVelocity<D>> {
     let sc = &case.spec.scheme;
-    let transport: Box<dyn TransportVelocity<D>> = match sc.transport {
+    match sc.transport {
         TransportKind::Lagrangian => Box::new(Lagrangian),
         TransportKind::Eulerian => Box::new(Eulerian),
         TransportKind::Xsph => Box::new(Xsph {
@@ -253,15 +208,15 @@ fn with_kernel<const D: usize, K: Kernel, E: Assemble<D>>(
             ShiftWeightKind::Volume => Box::new(shifting::<D, K, _>(case, ParticleVolume)),
             ShiftWeightKind::Uniform => Box::new(shifting::<D, K, _>(case, UniformVolume)),
         },
-    };
-    (with_scheme::<D, K, E>(case, eos, walls), transport)
+    }
 }
 
 /// The flux of the case, with its parameters (one arm per flux and limiter).
-fn with_scheme<const D: usize, K: Kernel, E: Assemble<D>>(
+fn with_scheme<const D: usize, E: Material>(
     case: &Case,
     eos: E,
     walls: Walls<D>,
+    kernel: AnyKernel<D>,
 ) -> Box<dyn Engine<D>> {
     let sc = &case.spec.scheme;
     if sc.flux == FluxKind::Gamma {
@@ -277,63 +232,72 @@ fn with_scheme<const D: usize, K: Kernel, E: Assemble<D>>(
         let (gamma, alpha, lambda) = (sc.gamma, sc.alpha, sc.surface_lambda);
         let floor = gravity_wave_speed(case);
         return match sc.limiter {
-            LimiterKind::Minmod => with_flux::<D, K, E, _>(
+            LimiterKind::Minmod => with_flux::<D, E, _>(
                 case,
                 eos,
                 walls,
+                kernel,
                 GammaFlux::<Minmod>::new(gamma, alpha, variant, transported, lambda)
                     .with_residual_dissipation(sc.beta, floor),
             ),
-            LimiterKind::VanLeer => with_flux::<D, K, E, _>(
+            LimiterKind::VanLeer => with_flux::<D, E, _>(
                 case,
                 eos,
                 walls,
+                kernel,
                 GammaFlux::<VanLeer>::new(gamma, alpha, variant, transported, lambda)
                     .with_residual_dissipation(sc.beta, floor),
             ),
         };
     }
     match (sc.reconstruction, sc.limiter) {
-        (ReconstructionKind::FirstOrder, _) => with_flux::<D, K, E, _>(
+        (ReconstructionKind::FirstOrder, _) => with_flux::<D, E, _>(
             case,
             eos,
             walls,
+            kernel,
             HllcFlux::<FirstOrder>::new(sc.surface_lambda),
         ),
-        (ReconstructionKind::Muscl, LimiterKind::Minmod) => {
-            with_flux::<D, K, E, _>(case, eos, walls, HllcFlux::<Minmod>::new(sc.surface_lambda))
-        }
-        (ReconstructionKind::Muscl, LimiterKind::VanLeer) => with_flux::<D, K, E, _>(
+        (ReconstructionKind::Muscl, LimiterKind::Minmod) => with_flux::<D, E, _>(
             case,
             eos,
             walls,
+            kernel,
+            HllcFlux::<Minmod>::new(sc.surface_lambda),
+        ),
+        (ReconstructionKind::Muscl, LimiterKind::VanLeer) => with_flux::<D, E, _>(
+            case,
+            eos,
+            walls,
+            kernel,
             HllcFlux::<VanLeer>::new(sc.surface_lambda),
         ),
     }
 }
 
-fn with_flux<const D: usize, K: Kernel, E: Assemble<D>, F: NumericalFlux<D>>(
+fn with_flux<const D: usize, E: Material, F: NumericalFlux<D>>(
     case: &Case,
     eos: E,
     walls: Walls<D>,
+    kernel: AnyKernel<D>,
     flux: F,
 ) -> Box<dyn Engine<D>> {
     let s = &case.spec;
-    let kernel = SmoothingKernel::<K, D>::new(s.resolution.h_over_dx * s.resolution.dx);
     let body = Physics {
         gravity: s.gravity.as_ref().map(|g| vector(&g.g)),
         viscosity: viscosity(s),
     };
-    let clamp = s.scheme.renormalisation_clamp;
-    E::assemble(
-        s.scheme.renormalisation,
-        kernel,
-        eos,
-        flux,
-        clamp,
-        body,
-        walls,
-    )
+    // Without renormalisation B_i = I for every particle: the symmetric pair gradient with the
+    // identity-fallback clamp raised past every λ_min, ½(I + I)∇W_ij = ∇W_ij to the bit. One
+    // compiled pair gradient instead of two halves the schemes in the build.
+    let clamp = if s.scheme.renormalisation {
+        s.scheme.renormalisation_clamp
+    } else {
+        f64::INFINITY
+    };
+    engine(FluidScheme::<E, F, Symmetric<D>, D>::new(
+        kernel, eos, flux, clamp, body, walls,
+    ))
 }
 
 /// The viscosity of `[viscosity]`, or the materials' (ν of an inviscid material 0); none for

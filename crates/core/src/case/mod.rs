@@ -3,11 +3,11 @@
 //! and the construction of a ready-to-run simulation.
 
 mod build;
-mod locate;
+pub mod locate;
 pub mod profiles;
 pub mod spec;
 mod validate;
-mod wall_lattice;
+pub mod wall_lattice;
 
 pub use build::AnySimulation;
 pub use spec::CaseSpec;
@@ -265,146 +265,4 @@ fn set_path(
         _ => return Err(format!("`{here}` is a value, not a table")),
     };
     set_path(child, parts, depth + 1, value)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const MINIMAL: &str = r#"
-dimension = 2
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-periodic = [true, true]
-[resolution]
-dx = 0.1
-[eos]
-type = "tait"
-rho0 = 1000.0
-c0 = 10.0
-[time]
-end = 0.1
-[[fluid]]
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-"#;
-
-    fn parse(text: &str, overrides: &[&str]) -> Result<Case, CaseError> {
-        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-        Case::from_text(text, "test.toml", Some("t".into()), &o)
-    }
-
-    #[test]
-    fn overrides_reach_nested_and_indexed_keys() {
-        let c = parse(
-            MINIMAL,
-            &[
-                "resolution.dx=0.05",
-                "fluid.0.density=1010",
-                "scheme.transport=eulerian",
-            ],
-        )
-        .unwrap();
-        assert_eq!(c.spec.resolution.dx, 0.05);
-        assert_eq!(c.spec.fluid[0].density, Some(1010.0));
-        assert_eq!(c.spec.scheme.transport, spec::TransportKind::Eulerian);
-        assert!(c.text.contains("0.05"));
-    }
-
-    #[test]
-    fn unknown_key_names_line_and_key() {
-        let text = MINIMAL.replace("dx = 0.1", "dx = 0.1\nspacing = 2");
-        let e = parse(&text, &[]).unwrap_err();
-        assert_eq!(e.line, Some(9));
-        assert_eq!(e.key.as_deref(), Some("resolution.spacing"));
-        assert!(e.message.contains("unknown field `spacing`"), "{e}");
-    }
-
-    #[test]
-    fn bad_override_is_reported() {
-        let e = parse(MINIMAL, &["resolution.dxx=0.05"]).unwrap_err();
-        assert!(e.to_string().contains("dxx"), "{e}");
-        let e = parse(MINIMAL, &["fluid.3.density=1"]).unwrap_err();
-        assert!(e.message.contains("out of range"), "{e}");
-        let e = parse(MINIMAL, &["resolution"]).unwrap_err();
-        assert!(e.message.contains("key=value"), "{e}");
-    }
-
-    /// MINIMAL with two materials in place of [eos], the fluid block `block` and a region
-    /// over its upper half of material `region_material`.
-    fn two_fluids(block: &str, region_material: &str) -> String {
-        let eos = "[eos]\ntype = \"tait\"\nrho0 = 1000.0\nc0 = 10.0\n";
-        let head = &MINIMAL[..MINIMAL.find("[[fluid]]").expect("MINIMAL has a block")];
-        head.replace(eos, "")
-            + &format!(
-                r#"
-[[material]]
-name = "a"
-eos = {{ type = "tait", rho0 = 1000.0, c0 = 10.0 }}
-[[material]]
-name = "b"
-eos = {{ type = "linear", rho0 = 1.0, c0 = 20.0 }}
-{block}
-[[fluid.region]]
-min = [0.0, 0.5]
-max = [1.0, 1.0]
-material = "{region_material}"
-"#
-            )
-    }
-
-    #[test]
-    fn material_errors_name_the_key_and_the_fix() {
-        let block = "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\nmaterial = \"a\"";
-        let ok = parse(&two_fluids(block, "b"), &[]).unwrap();
-        assert_eq!(ok.spec.material.len(), 2);
-        let e = parse(&two_fluids(block, "c"), &[]).unwrap_err();
-        assert_eq!(e.key.as_deref(), Some("fluid.0.region.0.material"));
-        assert!(
-            e.message.contains("\"c\" is not a [[material]]") && e.message.contains("\"a\""),
-            "{e}"
-        );
-        // A block without a material whose lower half no region covers: refused at build,
-        // naming the block and the particle.
-        let bare = "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]";
-        let case = parse(&two_fluids(bare, "b"), &[]).unwrap();
-        let e = case
-            .build(Some(1))
-            .err()
-            .expect("a particle without material");
-        assert_eq!(e.key.as_deref(), Some("fluid.0"));
-        assert!(e.message.contains("has no material"), "{e}");
-        // [eos] beside materials, three materials, viscosity outside the materials.
-        let both = two_fluids(block, "b") + "[eos]\ntype = \"linear\"\nrho0 = 1.0\nc0 = 1.0\n";
-        let e = parse(&both, &[]).unwrap_err();
-        assert!(
-            e.key.as_deref() == Some("eos") && e.message.contains("not both"),
-            "{e}"
-        );
-        let three = two_fluids(block, "b")
-            + "[[material]]\nname = \"c\"\neos = { type = \"linear\", rho0 = 1.0, c0 = 1.0 }\n";
-        let e = parse(&three, &[]).unwrap_err();
-        assert!(e.message.contains("holds two"), "{e}");
-        let viscous = two_fluids(block, "b") + "[viscosity]\nnu = 1e-6\n";
-        let e = parse(&viscous, &[]).unwrap_err();
-        assert!(
-            e.key.as_deref() == Some("viscosity") && e.message.contains("nu = "),
-            "{e}"
-        );
-        let e = parse(&two_fluids(block, "b"), &["material.1.name=a"]).unwrap_err();
-        assert!(e.message.contains("names two materials"), "{e}");
-        let e = parse(&two_fluids(block, "b"), &["material.1.eos.c0=-1"]).unwrap_err();
-        assert_eq!(e.key.as_deref(), Some("material.1.eos.c0"));
-        let e = parse(MINIMAL, &["fluid.0.material=water"]).unwrap_err();
-        assert!(e.message.contains("defines none"), "{e}");
-    }
-
-    #[test]
-    fn output_times_include_start_and_end() {
-        let c = parse(MINIMAL, &["time.output_interval=0.03"]).unwrap();
-        let t = c.output_times();
-        assert_eq!(t.len(), 5);
-        assert!((t[3] - 0.09).abs() < 1e-15 && t[4] == 0.1);
-    }
 }

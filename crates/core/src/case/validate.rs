@@ -362,19 +362,11 @@ fn check_materials(c: &Checker<'_>) -> Result<(), CaseError> {
             known(&format!("fluid.{b}.region.{r}.material"), &region.material)?;
         }
     }
-    if materials.len() == 2 {
-        if s.scheme.gamma_variant == GammaVariantKind::Particle {
-            return Err(c.fail(
-                "scheme.gamma_variant",
-                "= \"particle\" is not defined for two fluids (its density gradient crosses the interface); use \"pair\"".into(),
-            ));
-        }
-        if !s.scheme.renormalisation {
-            return Err(c.fail(
-                "scheme.renormalisation",
-                "= false is not offered for two fluids; two-fluid cases run renormalised (remove the key)".into(),
-            ));
-        }
+    if materials.len() == 2 && s.scheme.gamma_variant == GammaVariantKind::Particle {
+        return Err(c.fail(
+            "scheme.gamma_variant",
+            "= \"particle\" is not defined for two fluids (its density gradient crosses the interface); use \"pair\"".into(),
+        ));
     }
     Ok(())
 }

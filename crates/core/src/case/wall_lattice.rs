@@ -7,10 +7,14 @@ use crate::boundary::mirror::MirrorPlane;
 use crate::boundary::walls::{Block, Slip};
 
 /// One wall particle: position, unit normal into the fluid, volume, slip.
-pub(super) struct WallParticle<const D: usize> {
+pub struct WallParticle<const D: usize> {
+    /// Position.
     pub x: Vector<D>,
+    /// Unit normal into the fluid.
     pub normal: Vector<D>,
+    /// Volume (that of a fluid lattice cell).
     pub omega: f64,
+    /// The wall's slip condition.
     pub slip: Slip,
 }
 
@@ -18,7 +22,7 @@ pub(super) struct WallParticle<const D: usize> {
 /// box allows (the same rule as the fluid blocks, so a fluid block filling a tank's inside
 /// lines up with its walls). Along a `periodic` axis a block spans the whole domain (checked
 /// by the validation), so its two faces there are no surfaces and give no normals.
-pub(super) fn wall_particles<const D: usize>(
+pub fn wall_particles<const D: usize>(
     wall: &WallSpec,
     dx: f64,
     layers: usize,
@@ -113,7 +117,7 @@ pub(super) fn wall_particles<const D: usize>(
 /// each mirroring the particles within `reach` of its extent, or one unbounded plane. Normals
 /// point into the fluid: into the tank, or towards `fluid_side` (a point of the fluid) for a
 /// plane.
-pub(super) fn mirror_planes<const D: usize>(
+pub fn mirror_planes<const D: usize>(
     wall: &WallSpec,
     reach: f64,
     fluid_side: &Vector<D>,
@@ -130,7 +134,7 @@ pub(super) fn mirror_planes<const D: usize>(
 /// The planar surfaces of `wall` whatever its model, as in `mirror_planes`: a tank's closed
 /// faces (extents widened by `reach`) or a plane; none for a block (crate::boundary::walls keeps fluid
 /// out of blocks by their box).
-pub(super) fn surface_planes<const D: usize>(
+pub fn surface_planes<const D: usize>(
     wall: &WallSpec,
     reach: f64,
     fluid_side: &Vector<D>,
@@ -189,7 +193,7 @@ pub(super) fn surface_planes<const D: usize>(
 
 /// A unit normal of the plane through `points` (D points of D coordinates), or None where they
 /// do not span one (coincident or collinear points).
-pub(super) fn plane_normal<const D: usize>(points: &[Vec<f64>]) -> Option<Vector<D>> {
+pub fn plane_normal<const D: usize>(points: &[Vec<f64>]) -> Option<Vector<D>> {
     let at = |k: usize| Vector::<D>::from_column_slice(&points[k][..D]);
     let normal = match D {
         2 => {
@@ -206,117 +210,4 @@ pub(super) fn plane_normal<const D: usize>(points: &[Vec<f64>]) -> Option<Vector
     };
     let scale = (1..D).map(|k| (at(k) - at(0)).norm()).fold(0.0, f64::max);
     (normal.norm() > 1e-9 * scale.powi(D as i32 - 1)).then(|| normal.normalize())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::case::spec::Side;
-
-    fn tank(open: Vec<Side>) -> WallSpec {
-        WallSpec::Tank {
-            min: vec![0.0, 0.0],
-            max: vec![1.0, 0.5],
-            open,
-            slip: SlipKind::Free,
-            model: WallModel::Particles,
-        }
-    }
-
-    #[test]
-    fn closed_tank_is_a_shell_of_whole_layers() {
-        let w = wall_particles::<2>(&tank(vec![]), 0.1, 3, [false; 2]);
-        // (10 + 6) × (5 + 6) lattice minus the 10 × 5 inside.
-        assert_eq!(w.len(), 16 * 11 - 50);
-        for p in &w {
-            let outside = p.x[0] < 0.0 || p.x[0] > 1.0 || p.x[1] < 0.0 || p.x[1] > 0.5;
-            assert!(outside, "wall particle inside the tank at {:?}", p.x);
-            assert!((p.normal.norm() - 1.0).abs() < 1e-12);
-            // The normal points back towards the inside.
-            let gap = |x: Vector<2>| {
-                let d = Vector::<2>::new(x[0].clamp(0.0, 1.0) - x[0], x[1].clamp(0.0, 0.5) - x[1]);
-                d.norm()
-            };
-            assert!(gap(p.x + p.normal * 1e-3) < gap(p.x));
-        }
-        let below = w
-            .iter()
-            .find(|p| p.x[0] > 0.0 && p.x[0] < 1.0 && p.x[1] < 0.0)
-            .unwrap();
-        assert_eq!(below.normal, Vector::<2>::new(0.0, 1.0));
-        assert!(w.iter().all(|p| (p.omega - 0.01).abs() < 1e-15));
-    }
-
-    #[test]
-    fn a_mirror_tank_is_its_closed_faces_and_lays_no_particles() {
-        let wall = WallSpec::Tank {
-            min: vec![0.0, 0.0],
-            max: vec![1.0, 0.5],
-            open: vec![Side::YMax],
-            slip: SlipKind::NoSlip,
-            model: WallModel::Mirror,
-        };
-        assert!(wall_particles::<2>(&wall, 0.1, 3, [false; 2]).is_empty());
-        let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(0.5, 0.25));
-        let normals: Vec<[f64; 2]> = planes.iter().map(|p| [p.normal[0], p.normal[1]]).collect();
-        assert_eq!(normals, vec![[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]]);
-        // The floor mirrors particles up to a support beyond the side walls (corner images).
-        assert_eq!((planes[2].lo[0], planes[2].hi[0]), (-0.2, 1.2));
-        assert_eq!(
-            planes[2].velocity * Vector::<2>::new(1.0, 1.0),
-            Vector::<2>::new(-1.0, -1.0)
-        );
-    }
-
-    #[test]
-    fn a_plane_wall_faces_the_fluid() {
-        let wall = WallSpec::Plane {
-            through: vec![vec![0.0, 0.0], vec![1.0, 1.0]],
-            slip: SlipKind::Free,
-        };
-        for (side, expected) in [((0.0, 1.0), -1.0), ((1.0, 0.0), 1.0)] {
-            let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(side.0, side.1));
-            let n = planes[0].normal;
-            assert!((n - Vector::<2>::new(expected, -expected) / 2f64.sqrt()).norm() < 1e-15);
-        }
-        assert!(plane_normal::<2>(&[vec![1.0, 1.0], vec![1.0, 1.0]]).is_none());
-        let n = plane_normal::<3>(&[
-            vec![0.0, 0.0, 0.0],
-            vec![1.0, 0.0, 0.0],
-            vec![0.0, 1.0, 0.0],
-        ]);
-        assert_eq!(n.unwrap(), Vector::<3>::new(0.0, 0.0, 1.0));
-    }
-
-    #[test]
-    fn open_top_has_no_lid() {
-        let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, [false; 2]);
-        assert_eq!(w.len(), 16 * 8 - 50);
-        assert!(w.iter().all(|p| p.x[1] < 0.5));
-    }
-
-    #[test]
-    fn block_normals_leave_through_the_nearest_face() {
-        let b = WallSpec::Block {
-            min: vec![0.0, 0.0],
-            max: vec![0.4, 0.2],
-            slip: SlipKind::NoSlip,
-        };
-        let w = wall_particles::<2>(&b, 0.1, 3, [false; 2]);
-        assert_eq!(w.len(), 8);
-        let left = w
-            .iter()
-            .find(|p| (p.x[0] - 0.05).abs() < 1e-12 && (p.x[1] - 0.05).abs() < 1e-12)
-            .unwrap();
-        assert_eq!(left.normal, Vector::<2>::new(-1.0, 0.0));
-        assert!(w.iter().all(|p| p.slip == Slip::NoSlip));
-        // A floor of a channel periodic in x: every normal is vertical.
-        let floor = wall_particles::<2>(&b, 0.1, 3, [true, false]);
-        let up = floor.iter().filter(|p| p.x[1] > 0.1).count();
-        assert!(up > 0);
-        for p in &floor {
-            let expected = if p.x[1] > 0.1 { 1.0 } else { -1.0 };
-            assert_eq!(p.normal, Vector::<2>::new(0.0, expected), "at {:?}", p.x);
-        }
-    }
 }

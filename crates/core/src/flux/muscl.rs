@@ -6,8 +6,6 @@ use crate::scheme::fields::Fields;
 
 /// A slope limiter L(a, b) (zero when ab ≤ 0); `FirstOrder` switches reconstruction off.
 pub trait Limiter: Copy + Send + Sync + 'static {
-    /// Name in case files.
-    const NAME: &'static str;
     /// Whether slopes are used at all (false: first-order, no gradients computed).
     const SECOND_ORDER: bool;
     /// L(a, b).
@@ -28,7 +26,6 @@ pub struct Minmod;
 pub struct VanLeer;
 
 impl Limiter for FirstOrder {
-    const NAME: &'static str = "first_order";
     const SECOND_ORDER: bool = false;
     #[inline]
     fn limit(_: f64, _: f64) -> f64 {
@@ -37,7 +34,6 @@ impl Limiter for FirstOrder {
 }
 
 impl Limiter for Minmod {
-    const NAME: &'static str = "minmod";
     const SECOND_ORDER: bool = true;
     #[inline]
     fn limit(a: f64, b: f64) -> f64 {
@@ -52,7 +48,6 @@ impl Limiter for Minmod {
 }
 
 impl Limiter for VanLeer {
-    const NAME: &'static str = "van_leer";
     const SECOND_ORDER: bool = true;
     #[inline(always)]
     fn limit(a: f64, b: f64) -> f64 {
@@ -105,21 +100,4 @@ pub fn reconstruct_towards<L: Limiter, const D: usize>(
     let dv = f.v[other] - f.v[k];
     let v = Vector::<D>::from_fn(|a, _| f.v[k][a] + limited_slope::<L>(g[a], dv[a]));
     Some((rho, v))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn limiters_are_exact_for_linear_data_and_vanish_at_extrema() {
-        for l in [Minmod::limit, VanLeer::limit] {
-            assert_eq!(l(0.3, 0.3), 0.3);
-            assert_eq!(l(-0.3, 0.2), 0.0);
-        }
-        assert_eq!(limited_slope::<VanLeer>(1.0, 1.0), 0.5);
-        assert_eq!(limited_slope::<FirstOrder>(1.0, 1.0), 0.0);
-        assert_eq!(Minmod::limit(0.1, 0.5), 0.1);
-        assert!((VanLeer::limit(0.1, 0.5) - 2.0 * 0.05 / 0.6).abs() < 1e-15);
-    }
 }

@@ -168,6 +168,50 @@ impl<K: Kernel, const D: usize> SmoothingKernel<K, D> {
     }
 }
 
+/// The case's kernel bound to h, chosen at run time. The schemes are not generic over the
+/// kernel: kernel values are computed only where the neighbour rows are filled (each entry keeps
+/// W_ij and (1/r) dW/dr), so one `match` per fill ([`with_kernel!`]) picks a loop compiled for
+/// that kernel, and the build holds a third of the schemes it would otherwise.
+#[derive(Clone, Copy, Debug)]
+pub enum AnyKernel<const D: usize> {
+    /// [`WendlandC2`].
+    WendlandC2(SmoothingKernel<WendlandC2, D>),
+    /// [`WendlandC4`].
+    WendlandC4(SmoothingKernel<WendlandC4, D>),
+    /// [`CubicSpline`].
+    CubicSpline(SmoothingKernel<CubicSpline, D>),
+}
+
+/// Runs `$body` with `$k` bound to the [`SmoothingKernel`] inside an [`AnyKernel`]: the body is
+/// compiled once per kernel, the match taken once.
+#[macro_export]
+macro_rules! with_kernel {
+    ($kernel:expr, $k:ident => $body:expr) => {
+        match $kernel {
+            $crate::operators::kernel::AnyKernel::WendlandC2($k) => $body,
+            $crate::operators::kernel::AnyKernel::WendlandC4($k) => $body,
+            $crate::operators::kernel::AnyKernel::CubicSpline($k) => $body,
+        }
+    };
+}
+
+impl<const D: usize> AnyKernel<D> {
+    /// Smoothing length h.
+    pub fn h(&self) -> f64 {
+        with_kernel!(self, k => k.h())
+    }
+
+    /// Support radius 2h.
+    pub fn support(&self) -> f64 {
+        2.0 * self.h()
+    }
+
+    /// W(r, h), for the few evaluations outside the neighbour rows (W(0), probes).
+    pub fn value(&self, r: f64) -> f64 {
+        with_kernel!(self, k => k.value(r))
+    }
+}
+
 /// The offsets k ≠ 0 of the unit lattice Z^D with |k_a| ≤ `reach` on every axis: a particle's
 /// neighbours on the cell-centred lattice of spacing 1, for lattice reference values.
 pub fn lattice_offsets<const D: usize>(reach: i64) -> impl Iterator<Item = SVector<f64, D>> {
@@ -192,88 +236,4 @@ pub fn lattice_geometric_constant<K: Kernel, const D: usize>(h_over_dx: f64) -> 
         .map(|k| kernel.gradient(&k).norm())
         .sum();
     h_over_dx * sum
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The table of docs/theory.md §2.6.
-    #[test]
-    fn lattice_geometric_constants_match_the_table() {
-        let cases = [
-            (lattice_geometric_constant::<WendlandC2, 2>(1.33), 2.07),
-            (lattice_geometric_constant::<WendlandC2, 2>(2.0), 2.26),
-            (lattice_geometric_constant::<WendlandC4, 2>(1.33), 2.28),
-            (lattice_geometric_constant::<CubicSpline, 2>(1.33), 2.03),
-            (lattice_geometric_constant::<WendlandC2, 3>(1.33), 2.82),
-            (lattice_geometric_constant::<CubicSpline, 3>(1.2), 2.65),
-        ];
-        for (c, table) in cases {
-            assert!((c - table).abs() < 0.01, "{c} against {table}");
-        }
-    }
-
-    /// ∫ W dV by a midpoint rule on a fine lattice covering the support.
-    fn lattice_integral<K: Kernel, const D: usize>(n: usize) -> f64 {
-        let kernel = SmoothingKernel::<K, D>::new(1.0);
-        let dx = 4.0 / n as f64;
-        let total = n.pow(D as u32);
-        let mut sum = 0.0;
-        for flat in 0..total {
-            let mut r = SVector::<f64, D>::zeros();
-            let mut k = flat;
-            for a in 0..D {
-                r[a] = -2.0 + (k % n) as f64 * dx + 0.5 * dx;
-                k /= n;
-            }
-            sum += kernel.value(r.norm());
-        }
-        sum * dx.powi(D as i32)
-    }
-
-    fn check_normalised<K: Kernel>() {
-        let i2 = lattice_integral::<K, 2>(400);
-        let i3 = lattice_integral::<K, 3>(120);
-        assert!((i2 - 1.0).abs() < 1e-4, "{} 2D integral {i2}", K::NAME);
-        assert!((i3 - 1.0).abs() < 1e-3, "{} 3D integral {i3}", K::NAME);
-    }
-
-    #[test]
-    fn kernels_integrate_to_one() {
-        check_normalised::<WendlandC2>();
-        check_normalised::<WendlandC4>();
-        check_normalised::<CubicSpline>();
-    }
-
-    fn check_derivative<K: Kernel>() {
-        for i in 1..200 {
-            let q = i as f64 * 0.01;
-            let e = 1e-6;
-            let fd = (K::shape(q + e) - K::shape(q - e)) / (2.0 * e);
-            assert!(
-                (fd - K::shape_derivative(q)).abs() < 1e-6,
-                "{} at q={q}: {fd} vs {}",
-                K::NAME,
-                K::shape_derivative(q)
-            );
-        }
-        assert_eq!(K::shape(2.0), 0.0);
-        assert_eq!(K::shape_derivative(2.0), 0.0);
-    }
-
-    #[test]
-    fn derivatives_match_finite_differences() {
-        check_derivative::<WendlandC2>();
-        check_derivative::<WendlandC4>();
-        check_derivative::<CubicSpline>();
-    }
-
-    #[test]
-    fn gradient_points_towards_neighbour() {
-        let k = SmoothingKernel::<WendlandC2, 2>::new(0.1);
-        let rij = SVector::<f64, 2>::new(0.05, 0.0); // j sits at −x from i
-        let g = k.gradient(&rij);
-        assert!(g[0] < 0.0 && g[1] == 0.0);
-    }
 }

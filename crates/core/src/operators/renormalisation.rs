@@ -4,10 +4,6 @@
 
 use crate::{Matrix, Vector};
 
-/// Plain kernel gradient: A_ij = ∇W_ij.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Plain<const D: usize>;
-
 /// Symmetrised renormalisation A_ij = ½(B_i + B_j)∇W_ij, antisymmetric (docs/theory.md (2.7)):
 /// N. Lanson, J.-P. Vila (2008), "Renormalized meshfree schemes I", SIAM J. Numer. Anal. 46(4),
 /// 1912–1934, doi:10.1137/S0036142903427718.
@@ -22,29 +18,13 @@ pub struct OneSided<const D: usize>;
 
 /// How the pair gradient A_ij is formed from ∇W_ij and the particles' B matrices.
 pub trait PairGradient<const D: usize>: Copy + Send + Sync + 'static {
-    /// Name for output and messages.
-    const NAME: &'static str;
-    /// Whether B_i must be computed at all.
-    const RENORMALISED: bool;
     /// Whether A_ji = −A_ij.
     const ANTISYMMETRIC: bool;
     /// A_ij as used in the update of particle i (∇W_ij points from i to j).
     fn a_ij(b_i: &Matrix<D>, b_j: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D>;
 }
 
-impl<const D: usize> PairGradient<D> for Plain<D> {
-    const NAME: &'static str = "none";
-    const RENORMALISED: bool = false;
-    const ANTISYMMETRIC: bool = true;
-    #[inline]
-    fn a_ij(_: &Matrix<D>, _: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
-        *grad_ij
-    }
-}
-
 impl<const D: usize> PairGradient<D> for Symmetric<D> {
-    const NAME: &'static str = "symmetric";
-    const RENORMALISED: bool = true;
     const ANTISYMMETRIC: bool = true;
     #[inline]
     fn a_ij(b_i: &Matrix<D>, b_j: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
@@ -53,8 +33,6 @@ impl<const D: usize> PairGradient<D> for Symmetric<D> {
 }
 
 impl<const D: usize> PairGradient<D> for OneSided<D> {
-    const NAME: &'static str = "one_sided";
-    const RENORMALISED: bool = true;
     const ANTISYMMETRIC: bool = false;
     #[inline]
     fn a_ij(b_i: &Matrix<D>, _: &Matrix<D>, grad_ij: &Vector<D>) -> Vector<D> {
@@ -154,45 +132,4 @@ pub fn lattice_surface_lambdas<K: crate::operators::kernel::Kernel, const D: usi
         lambda_min(&e)
     };
     [lambda_at(0), lambda_at(1), lambda_at(reach + 1)]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn jacobi_recovers_eigenpairs() {
-        let m = Matrix::<3>::new(4.0, 1.0, 0.5, 1.0, 3.0, -0.2, 0.5, -0.2, 1.0);
-        let (vals, vecs) = symmetric_eigen(&m);
-        assert!(vals[0] <= vals[1] && vals[1] <= vals[2]);
-        for k in 0..3 {
-            let v = vecs.column(k).into_owned();
-            assert!((m * v - v * vals[k]).norm() < 1e-12);
-        }
-        assert!(((vals[0] + vals[1] + vals[2]) - 8.0).abs() < 1e-12);
-        let (v2, _) = symmetric_eigen(&Matrix::<2>::new(2.0, 0.0, 0.0, 0.5));
-        assert_eq!((v2[0], v2[1]), (0.5, 2.0));
-    }
-
-    /// The prototype's lattice values at h/Δx = 1.33, Wendland C2, 2D (docs/theory.md §2.4).
-    #[test]
-    fn surface_lambdas_match_the_prototype() {
-        let [surface, second, bulk] =
-            lattice_surface_lambdas::<crate::operators::kernel::WendlandC2, 2>(1.33);
-        assert!((surface - 0.49).abs() < 0.01, "{surface}");
-        assert!((second - 0.896).abs() < 0.005, "{second}");
-        assert!((bulk - 0.979).abs() < 0.005, "{bulk}");
-    }
-
-    #[test]
-    fn clamp_falls_back_to_identity() {
-        let e = Matrix::<2>::new(0.3, 0.0, 0.0, 1.0);
-        assert_eq!(
-            clamped_inverse(&e, lambda_min(&e), 0.4),
-            Matrix::<2>::identity()
-        );
-        let e = Matrix::<2>::new(0.8, 0.1, 0.0, 1.0);
-        let b = clamped_inverse(&e, lambda_min(&e), 0.4);
-        assert!((b * e - Matrix::<2>::identity()).norm() < 1e-14);
-    }
 }

@@ -1,5 +1,6 @@
 //! The SPH-ALE right-hand side (docs/theory.md §1.4–1.6, fluxes §4–5): one generic pass structure,
-//! monomorphised once per run over kernel, equation of state, flux and pair gradient.
+//! monomorphised once per run over equation of state, flux and pair gradient (the kernel is
+//! chosen where the neighbour rows are filled, crate::operators::kernel::AnyKernel).
 //!
 //! Stage flow: neighbours with kernel values → EOS → wall states → E_i, B_i and the slopes in
 //! one pass → v0 → the pair fluxes, summed into each particle's rates as they are computed.
@@ -12,7 +13,7 @@ pub mod fields;
 use crate::boundary::sensors::WallLoad;
 use crate::boundary::walls::{Walls, wall_gradient};
 use crate::flux::{NumericalFlux, PairFlux};
-use crate::operators::kernel::{Kernel, SmoothingKernel};
+use crate::operators::kernel::AnyKernel;
 use crate::operators::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
 use crate::particles::neighbours::{NeighbourList, PairSlots};
 use crate::physics::mixture::Material;
@@ -74,11 +75,11 @@ pub struct Physics<const D: usize> {
     pub viscosity: Option<Viscosity>,
 }
 
-/// The fluid right-hand side for kernel `K`, material `E` (one equation of state, or two
+/// The fluid right-hand side for material `E` (one equation of state, or two
 /// fluids in pressure equilibrium, crate::physics::mixture), flux `F` and pair gradient `A`.
-pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
+pub struct FluidScheme<E, F, A, const D: usize> {
     /// Kernel bound to h.
-    pub kernel: SmoothingKernel<K, D>,
+    pub kernel: AnyKernel<D>,
     /// Equation of state (or the two of a mixture).
     pub eos: E,
     /// Numerical flux.
@@ -92,16 +93,15 @@ pub struct FluidScheme<K: Kernel, E, F, A, const D: usize> {
     _gradient: PhantomData<A>,
 }
 
-impl<K, E, F, A, const D: usize> FluidScheme<K, E, F, A, D>
+impl<E, F, A, const D: usize> FluidScheme<E, F, A, D>
 where
-    K: Kernel,
     E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,
 {
     /// Assembles the scheme.
     pub fn new(
-        kernel: SmoothingKernel<K, D>,
+        kernel: AnyKernel<D>,
         eos: E,
         flux: F,
         lambda_clamp: f64,
@@ -202,11 +202,10 @@ where
     ) -> (StageInfo, f64) {
         let n = state.len();
         let fluid = walls.fluid(n);
-        let kernel = &self.kernel;
-        ws.neighbours
-            .build(&state.x, domain, kernel.support(), fluid, |r| {
-                (kernel.value(r), kernel.gradient_over_r(r))
-            });
+        let support = self.kernel.support();
+        crate::with_kernel!(&self.kernel, k => ws.neighbours.build(&state.x, domain, support, fluid, |r| {
+            (k.value(r), k.gradient_over_r(r))
+        }));
         ws.omega.clone_from(&state.omega);
         let viscous = self.body.viscosity.is_some();
         ws.fields.resize(n, F::NEEDS_GRADIENTS, E::MIXTURE, viscous);
@@ -372,11 +371,7 @@ where
                 let (values, vectors) = symmetric_eigen(&((e + e.transpose()) * 0.5));
                 *lambda = values[0];
                 *normal = vectors.column(0).into_owned();
-                *b = if A::RENORMALISED {
-                    clamped_inverse(&e, *lambda, clamp)
-                } else {
-                    Matrix::<D>::identity()
-                };
+                *b = clamped_inverse(&e, *lambda, clamp);
             }
             let grad_v = sv * b.transpose();
             *div = grad_v.trace();

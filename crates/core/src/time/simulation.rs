@@ -4,7 +4,6 @@
 use crate::boundary::sensors::{self, WallLoad};
 use crate::flux::NumericalFlux;
 use crate::io::diagnostics::{Diagnostics, Shape, deterministic_sum};
-use crate::operators::kernel::Kernel;
 use crate::operators::renormalisation::PairGradient;
 use crate::particles::Particles;
 use crate::physics::mixture::Material;
@@ -52,15 +51,14 @@ pub trait Engine<const D: usize>: Send + Sync {
     fn contain(&self, state: &mut State<D>) -> usize;
 }
 
-struct SchemeEngine<K: Kernel, E, F: NumericalFlux<D>, A, const D: usize> {
-    scheme: FluidScheme<K, E, F, A, D>,
+struct SchemeEngine<E, F: NumericalFlux<D>, A, const D: usize> {
+    scheme: FluidScheme<E, F, A, D>,
     workspace: Workspace<D>,
     scratch: F::Scratch,
 }
 
-impl<K, E, F, A, const D: usize> Engine<D> for SchemeEngine<K, E, F, A, D>
+impl<E, F, A, const D: usize> Engine<D> for SchemeEngine<E, F, A, D>
 where
-    K: Kernel,
     E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,
@@ -120,9 +118,8 @@ where
 }
 
 /// Boxes a concrete scheme as an [`Engine`].
-pub fn engine<K, E, F, A, const D: usize>(scheme: FluidScheme<K, E, F, A, D>) -> Box<dyn Engine<D>>
+pub fn engine<E, F, A, const D: usize>(scheme: FluidScheme<E, F, A, D>) -> Box<dyn Engine<D>>
 where
-    K: Kernel,
     E: Material,
     F: NumericalFlux<D>,
     A: PairGradient<D>,

@@ -1,0 +1,54 @@
+use sphale_core::Vector;
+use sphale_core::boundary::sensors::*;
+use std::f64::consts::PI;
+
+fn integral_2d(radius: f64) -> f64 {
+    let k = 20_000;
+    let dt = 2.0 * radius / k as f64;
+    (0..k)
+        .map(|i| weight::<2>((-radius + (i as f64 + 0.5) * dt).abs(), radius) * dt)
+        .sum()
+}
+
+#[test]
+fn the_weights_integrate_to_one() {
+    assert!((integral_2d(0.3) - 1.0).abs() < 1e-6);
+    let (k, radius) = (4000, 0.7);
+    let dr = radius / k as f64;
+    let disc: f64 = (0..k)
+        .map(|i| {
+            let r = (i as f64 + 0.5) * dr;
+            weight::<3>(r, radius) * 2.0 * PI * r * dr
+        })
+        .sum();
+    assert!((disc - 1.0).abs() < 1e-6);
+}
+
+/// A uniform load p on a floor (normal +y), as pairs spread along it at spacing dx, each
+/// pushing p·dx downwards, reads p; a second face (a wall at x = 0, normal +x) next to it
+/// does not count, and a sensor away from every load reads 0.
+#[test]
+fn a_uniform_load_reads_its_pressure_and_other_faces_do_not_count() {
+    let (p, dx) = (3.0, 0.01);
+    let mut loads: Vec<WallLoad<2>> = (0..400)
+        .map(|k| WallLoad {
+            at: Vector::<2>::new(0.005 + k as f64 * dx, -0.002),
+            normal: Vector::<2>::new(0.0, 1.0),
+            force: Vector::<2>::new(0.0, -p * dx),
+        })
+        .collect();
+    loads.extend((0..50).map(|k| WallLoad {
+        at: Vector::<2>::new(-0.002, 0.005 + k as f64 * dx),
+        normal: Vector::<2>::new(1.0, 0.0),
+        force: Vector::<2>::new(-7.0 * dx, 0.0),
+    }));
+    let same = |d| d;
+    let reading = wall_pressure(&loads, &Vector::<2>::new(2.0, 0.0), 0.05, same);
+    assert!((reading - p).abs() < 1e-3 * p, "{reading}");
+    let side = wall_pressure(&loads, &Vector::<2>::new(0.0, 0.3), 0.05, same);
+    assert!((side - 7.0).abs() < 1e-2, "{side}");
+    assert_eq!(
+        wall_pressure(&[], &Vector::<2>::new(0.0, 0.3), 0.05, same),
+        0.0
+    );
+}

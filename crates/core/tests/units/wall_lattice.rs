@@ -1,0 +1,112 @@
+use sphale_core::Vector;
+use sphale_core::boundary::walls::Slip;
+use sphale_core::case::spec::Side;
+use sphale_core::case::spec::{SlipKind, WallModel, WallSpec};
+use sphale_core::case::wall_lattice::*;
+
+fn tank(open: Vec<Side>) -> WallSpec {
+    WallSpec::Tank {
+        min: vec![0.0, 0.0],
+        max: vec![1.0, 0.5],
+        open,
+        slip: SlipKind::Free,
+        model: WallModel::Particles,
+    }
+}
+
+#[test]
+fn closed_tank_is_a_shell_of_whole_layers() {
+    let w = wall_particles::<2>(&tank(vec![]), 0.1, 3, [false; 2]);
+    // (10 + 6) × (5 + 6) lattice minus the 10 × 5 inside.
+    assert_eq!(w.len(), 16 * 11 - 50);
+    for p in &w {
+        let outside = p.x[0] < 0.0 || p.x[0] > 1.0 || p.x[1] < 0.0 || p.x[1] > 0.5;
+        assert!(outside, "wall particle inside the tank at {:?}", p.x);
+        assert!((p.normal.norm() - 1.0).abs() < 1e-12);
+        // The normal points back towards the inside.
+        let gap = |x: Vector<2>| {
+            let d = Vector::<2>::new(x[0].clamp(0.0, 1.0) - x[0], x[1].clamp(0.0, 0.5) - x[1]);
+            d.norm()
+        };
+        assert!(gap(p.x + p.normal * 1e-3) < gap(p.x));
+    }
+    let below = w
+        .iter()
+        .find(|p| p.x[0] > 0.0 && p.x[0] < 1.0 && p.x[1] < 0.0)
+        .unwrap();
+    assert_eq!(below.normal, Vector::<2>::new(0.0, 1.0));
+    assert!(w.iter().all(|p| (p.omega - 0.01).abs() < 1e-15));
+}
+
+#[test]
+fn a_mirror_tank_is_its_closed_faces_and_lays_no_particles() {
+    let wall = WallSpec::Tank {
+        min: vec![0.0, 0.0],
+        max: vec![1.0, 0.5],
+        open: vec![Side::YMax],
+        slip: SlipKind::NoSlip,
+        model: WallModel::Mirror,
+    };
+    assert!(wall_particles::<2>(&wall, 0.1, 3, [false; 2]).is_empty());
+    let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(0.5, 0.25));
+    let normals: Vec<[f64; 2]> = planes.iter().map(|p| [p.normal[0], p.normal[1]]).collect();
+    assert_eq!(normals, vec![[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]]);
+    // The floor mirrors particles up to a support beyond the side walls (corner images).
+    assert_eq!((planes[2].lo[0], planes[2].hi[0]), (-0.2, 1.2));
+    assert_eq!(
+        planes[2].velocity * Vector::<2>::new(1.0, 1.0),
+        Vector::<2>::new(-1.0, -1.0)
+    );
+}
+
+#[test]
+fn a_plane_wall_faces_the_fluid() {
+    let wall = WallSpec::Plane {
+        through: vec![vec![0.0, 0.0], vec![1.0, 1.0]],
+        slip: SlipKind::Free,
+    };
+    for (side, expected) in [((0.0, 1.0), -1.0), ((1.0, 0.0), 1.0)] {
+        let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(side.0, side.1));
+        let n = planes[0].normal;
+        assert!((n - Vector::<2>::new(expected, -expected) / 2f64.sqrt()).norm() < 1e-15);
+    }
+    assert!(plane_normal::<2>(&[vec![1.0, 1.0], vec![1.0, 1.0]]).is_none());
+    let n = plane_normal::<3>(&[
+        vec![0.0, 0.0, 0.0],
+        vec![1.0, 0.0, 0.0],
+        vec![0.0, 1.0, 0.0],
+    ]);
+    assert_eq!(n.unwrap(), Vector::<3>::new(0.0, 0.0, 1.0));
+}
+
+#[test]
+fn open_top_has_no_lid() {
+    let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, [false; 2]);
+    assert_eq!(w.len(), 16 * 8 - 50);
+    assert!(w.iter().all(|p| p.x[1] < 0.5));
+}
+
+#[test]
+fn block_normals_leave_through_the_nearest_face() {
+    let b = WallSpec::Block {
+        min: vec![0.0, 0.0],
+        max: vec![0.4, 0.2],
+        slip: SlipKind::NoSlip,
+    };
+    let w = wall_particles::<2>(&b, 0.1, 3, [false; 2]);
+    assert_eq!(w.len(), 8);
+    let left = w
+        .iter()
+        .find(|p| (p.x[0] - 0.05).abs() < 1e-12 && (p.x[1] - 0.05).abs() < 1e-12)
+        .unwrap();
+    assert_eq!(left.normal, Vector::<2>::new(-1.0, 0.0));
+    assert!(w.iter().all(|p| p.slip == Slip::NoSlip));
+    // A floor of a channel periodic in x: every normal is vertical.
+    let floor = wall_particles::<2>(&b, 0.1, 3, [true, false]);
+    let up = floor.iter().filter(|p| p.x[1] > 0.1).count();
+    assert!(up > 0);
+    for p in &floor {
+        let expected = if p.x[1] > 0.1 { 1.0 } else { -1.0 };
+        assert_eq!(p.normal, Vector::<2>::new(0.0, expected), "at {:?}", p.x);
+    }
+}
