@@ -270,8 +270,11 @@ def test_read_gives_fields_case_and_diagnostics(tmp_path):
     assert diag["momentum"].shape == (6, 2) and len(diag["mass"]) == 6
     with pytest.raises(IndexError):
         res[6]
-    with pytest.raises(OSError, match="not a sphale run file"):
+    with pytest.raises(OSError, match="No such file"):
         sphale.read(tmp_path / "nothing.h5")
+    (tmp_path / "text.h5").write_text("not hdf5")
+    with pytest.raises(OSError, match="not a sphale run file"):
+        sphale.read(tmp_path / "text.h5")
 
 
 def test_probe_interpolates_pressure():
@@ -353,3 +356,52 @@ def test_two_fluids_expose_mass_and_volume_fractions(tmp_path):
     assert "first_fluid_mass" in sphale.read(tmp_path / "two.h5").diagnostics()
     one = sphale.Simulation(sphale.Case.from_dict(BOX), threads=1)
     assert one.mass_fraction is None and one.volume_fraction is None
+
+
+def test_write_appends_and_never_mixes_cases(tmp_path):
+    path = tmp_path / "run.h5"
+    first = sphale.Simulation(sphale.Case.from_dict(BOX))
+    first.write(path)
+    first.step(2)
+    first.write(path)
+    del first
+    gc.collect()
+    again = sphale.Simulation(sphale.Case.from_dict(BOX))
+    again.step(1)
+    again.write(path)  # a new simulation of the same case appends after the two outputs
+    del again
+    gc.collect()
+    res = sphale.read(path)
+    assert list(res.steps) == [0, 2, 1] and len(res.diagnostics()["mass"]) == 3
+    with pytest.raises(OSError, match="open elsewhere"):
+        sphale.Simulation(sphale.Case.from_dict(BOX)).write(path)  # `res` holds it open
+    del res
+    gc.collect()
+    other = sphale.Simulation(sphale.Case.from_dict(BOX, overrides={"resolution.dx": 0.05}))
+    with pytest.raises(OSError, match="another case"):
+        other.write(path)
+    other.write(path, overwrite=True)
+    del other
+    gc.collect()
+    assert len(sphale.read(path)) == 1
+
+
+def test_run_refuses_an_end_that_is_not_ahead():
+    sim = sphale.Simulation(sphale.Case.from_dict(BOX))
+    sim.step(1)
+    for until in (float("nan"), float("inf"), -1.0, sim.time / 2):
+        with pytest.raises(ValueError, match="until"):
+            sim.run(until=until)
+    for every in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="every"):
+            sim.run(until=0.01, every=every)
+    # A far end with a fine interval is generated as it is reached, not listed up front.
+    calls = []
+    assert not sim.run(until=1e4, every=1e-6, callback=lambda s: calls.append(s.time) or len(calls) < 3)
+    assert len(calls) == 3
+
+
+def test_more_threads_than_cores_warn_and_are_capped():
+    with pytest.warns(RuntimeWarning, match="cores"):
+        sim = sphale.Simulation(sphale.Case.from_dict(BOX), threads=10_000)
+    assert sim.threads <= os.cpu_count()

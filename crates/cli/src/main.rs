@@ -32,6 +32,9 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Replace a result already in the output folder (without it the run refuses).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Validate a case without running it.
     Check {
@@ -53,7 +56,8 @@ fn main() -> ExitCode {
             overrides,
             threads,
             quiet,
-        } => run::run(&case, out, &overrides, threads, quiet),
+            overwrite,
+        } => run::run(&case, out, &overrides, threads, quiet, overwrite),
         Command::Check { case, overrides } => run::check(&case, &overrides),
     }
 }

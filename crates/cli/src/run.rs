@@ -3,7 +3,7 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sphale_core::case::{AnySimulation, Case};
 use sphale_core::io::monitor::Monitor;
-use sphale_core::io::output::OutputFile;
+use sphale_core::io::output::{Existing, OutputFile};
 use sphale_core::time::simulation::Simulation;
 use sphale_core::with_simulation;
 use std::path::{Path, PathBuf};
@@ -52,10 +52,21 @@ pub fn run(
     overrides: &[String],
     threads: Option<usize>,
     quiet: bool,
+    overwrite: bool,
 ) -> ExitCode {
     if threads == Some(0) {
         return fail(BAD_INPUT, &"--threads must be at least 1");
     }
+    // More threads than cores only adds waiting (10 000 threads made a 0.03 s run last 30 s).
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = threads.map(|t| {
+        if t > cores {
+            eprintln!(
+                "note: --threads {t} is more than this machine's {cores} cores; using {cores}"
+            );
+        }
+        t.min(cores)
+    });
     let case = match Case::from_file(path, overrides) {
         Ok(c) => c,
         Err(e) => return fail(BAD_INPUT, &e),
@@ -66,6 +77,15 @@ pub fn run(
     };
     // Only now, with a valid case, does anything get written.
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&case.name));
+    if dir.exists() && !dir.is_dir() {
+        return fail(
+            OUTPUT_FAILED,
+            &format!(
+                "{}: --out names a file, not a folder; give a folder (it is created if missing)",
+                dir.display()
+            ),
+        );
+    }
     if let Err(e) = std::fs::create_dir_all(&dir) {
         return fail(
             OUTPUT_FAILED,
@@ -73,10 +93,16 @@ pub fn run(
         );
     }
     let h5 = dir.join(format!("{}.h5", case.name));
-    let mut file = match OutputFile::create(&h5, &case.text, &case.name, case.spec.dimension) {
-        Ok(f) => f,
-        Err(e) => return fail(OUTPUT_FAILED, &e),
+    let existing = if overwrite {
+        Existing::Overwrite
+    } else {
+        Existing::Refuse
     };
+    let mut file =
+        match OutputFile::create(&h5, &case.text, &case.name, case.spec.dimension, existing) {
+            Ok(f) => f,
+            Err(e) => return fail(OUTPUT_FAILED, &e),
+        };
     let interrupted = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupted.clone();
@@ -143,7 +169,7 @@ fn drive<const D: usize>(
     let clock = Instant::now();
     let mut last_output = 0.0;
     let mut code = ExitCode::SUCCESS;
-    for &t_out in case.output_times().iter().skip(1) {
+    for t_out in case.output_times().skip(1) {
         let result = sim.advance_to(t_out, |s, report| {
             let elapsed = clock.elapsed().as_secs_f64().max(1e-9);
             bar.set_position((s.time / end * 1e6) as u64);

@@ -488,9 +488,17 @@ fn unstable_run_stops_with_a_diagnosis_and_keeps_the_file() {
 
 /// Ctrl-C stops the run cleanly: exit code 130, the state at that moment written as the last
 /// output, the file readable.
+/// Ctrl-C, `kill` and a closed terminal: each stops the run with the state written as a last
+/// output and nothing temporary left behind.
 #[test]
 fn interrupted_run_keeps_a_valid_file() {
-    let dir = scratch("interrupt");
+    for signal in ["INT", "TERM", "HUP"] {
+        interrupt_with(signal);
+    }
+}
+
+fn interrupt_with(signal: &str) {
+    let dir = scratch(&format!("interrupt-{signal}"));
     let case = dir.join("case.toml");
     std::fs::write(
         &case,
@@ -520,13 +528,13 @@ fn interrupted_run_keeps_a_valid_file() {
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
     let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([&format!("-{signal}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
     let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert_eq!(output.status.code(), Some(130), "SIG{signal}: {stderr}");
     assert!(stderr.contains("interrupted at t ="), "{stderr}");
     let file = hdf5::File::open(&h5).unwrap();
     let names = file.group("output").unwrap().member_names().unwrap();
@@ -535,6 +543,14 @@ fn interrupted_run_keeps_a_valid_file() {
     let t = last.attr("time").unwrap().read_scalar::<f64>().unwrap();
     assert!(t > 0.0 && t < 1000.0);
     assert_eq!(read_f64(&last, "rho").len(), 100);
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(
+        left.iter().all(|f| f == "tiny.h5" || f == "tiny.xdmf"),
+        "SIG{signal}: {left:?}"
+    );
 }
 
 #[test]
@@ -543,4 +559,210 @@ fn bad_viscosity_is_refused() {
     assert_refused("viscosity", &text, &[], &["viscosity.nu", "positive"]);
     let text = format!("{GOOD}[viscosity]\nmu = 1e-3\n");
     assert_refused("viscosity-key", &text, &[], &["mu"]);
+}
+
+/// Runs `sphale` with `args` and returns (exit code, stderr).
+fn sphale_code(args: &[&str]) -> (Option<i32>, String) {
+    let output = sphale(args);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+    (output.status.code(), stderr)
+}
+
+/// A second run into the same folder never replaces the first one's result unless asked.
+#[test]
+fn an_earlier_result_is_kept_unless_overwrite_is_given() {
+    let (first, case, out) = run_text("rerun", GOOD, &[]);
+    assert!(first.status.success());
+    let h5 = out.join("tiny.h5");
+    let before = std::fs::read(&h5).unwrap();
+    let (case, out_s) = (case.to_str().unwrap(), out.to_str().unwrap());
+    let (code, stderr) = sphale_code(&["run", case, "--out", out_s, "--quiet"]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--overwrite") && stderr.contains("tiny.h5"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read(&h5).unwrap(),
+        before,
+        "the first result is untouched"
+    );
+    let (code, stderr) = sphale_code(&[
+        "run",
+        case,
+        "--out",
+        out_s,
+        "--quiet",
+        "--overwrite",
+        "--set",
+        "time.end=0.01",
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let file = hdf5::File::open(&h5).unwrap();
+    assert_eq!(
+        file.group("output").unwrap().member_names().unwrap().len(),
+        2
+    );
+}
+
+/// A result open in another program (here this test, reading it through HDF5 as h5py or
+/// ParaView would) is refused before anything is truncated.
+#[test]
+fn a_file_open_elsewhere_is_not_touched() {
+    let (first, case, out) = run_text("open-elsewhere", GOOD, &[]);
+    assert!(first.status.success());
+    let h5 = out.join("tiny.h5");
+    let before = std::fs::read(&h5).unwrap();
+    let reader = hdf5::File::open(&h5).unwrap();
+    let (code, stderr) = sphale_code(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--overwrite",
+    ]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("is open elsewhere"), "{stderr}");
+    assert_eq!(
+        reader
+            .group("output")
+            .unwrap()
+            .member_names()
+            .unwrap()
+            .len(),
+        3
+    );
+    drop(reader);
+    assert_eq!(std::fs::read(&h5).unwrap(), before, "not a byte changed");
+}
+
+/// The case name becomes a file name inside `--out`; anything else is refused.
+#[test]
+fn names_that_are_not_plain_file_names_are_refused() {
+    let outside = std::env::temp_dir().join(format!("sphale-outside-{}", std::process::id()));
+    for name in [
+        "../escaped".to_string(),
+        outside.display().to_string(),
+        String::new(),
+        ".hidden".to_string(),
+        "a b".to_string(),
+    ] {
+        assert_refused(
+            "bad-name",
+            GOOD,
+            &["--set", &format!("name={name:?}")],
+            &["key `name`"],
+        );
+    }
+    assert!(!outside.with_extension("h5").exists());
+    assert!(!scratch("bad-name").join("escaped.h5").exists());
+}
+
+/// Output schedules are generated as they are reached, and absurd ones are refused.
+#[test]
+fn output_schedules_are_bounded_and_lazy() {
+    assert_refused(
+        "many-outputs",
+        GOOD,
+        &["--set", "time.output_interval=1e-9"],
+        &["time.output_interval", "at most 100000"],
+    );
+    assert_refused(
+        "far-end",
+        GOOD,
+        &["--set", "time.end=1e30"],
+        &["time.output_interval", "at most 100000"],
+    );
+    let dir = scratch("far-end-check");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, GOOD).unwrap();
+    let (code, stderr) = sphale_code(&[
+        "check",
+        case.to_str().unwrap(),
+        "--set",
+        "time.end=1e30",
+        "--set",
+        "time.output_interval=1e26",
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+/// Every pressure offset is checked like the other EOS parameters.
+#[test]
+fn eos_offsets_must_be_finite_and_bounded() {
+    for value in ["nan", "inf", "-1e12"] {
+        assert_refused(
+            "eos-offset",
+            GOOD,
+            &["--set", &format!("eos.background_pressure={value}")],
+            &["eos.background_pressure", "finite"],
+        );
+    }
+}
+
+/// Overlapping fluid blocks would fill the same place twice.
+#[test]
+fn overlapping_fluid_blocks_are_refused() {
+    let text = GOOD.replace(
+        "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]",
+        "[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\n[[fluid]]\nmin = [0.5, 0.0]\nmax = [1.0, 1.0]",
+    );
+    assert!(text.contains("min = [0.5, 0.0]"));
+    assert_refused(
+        "overlap",
+        &text,
+        &[],
+        &["fluid.1.min", "overlaps fluid block 0"],
+    );
+}
+
+/// A case too large for the machine's memory is refused with the number, before any
+/// particle is made.
+#[test]
+fn a_case_too_large_for_memory_is_refused() {
+    assert_refused(
+        "memory",
+        GOOD,
+        &["--set", "resolution.dx=1e-4"],
+        &["resolution.dx", "GB", "coarsen"],
+    );
+}
+
+/// Messages speak of the case file, not of the program's types or the command's plumbing.
+#[test]
+fn messages_name_tables_and_folders() {
+    assert_refused(
+        "table-type",
+        GOOD,
+        &["--set", "resolution=3"],
+        &["expected a table"],
+    );
+    let (o, _, _) = run_text("table-type-2", GOOD, &["--set", "resolution=3"]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!stderr.contains("Spec"), "{stderr}");
+    let dir = scratch("out-file");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, GOOD).unwrap();
+    let afile = dir.join("afile");
+    std::fs::write(&afile, "x").unwrap();
+    let (code, stderr) = sphale_code(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        afile.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("names a file, not a folder"), "{stderr}");
+}
+
+/// More threads than cores are capped, with a note, instead of slowing the run down.
+#[test]
+fn threads_beyond_the_cores_are_capped() {
+    let (output, _, _) = run_text("threads", GOOD, &["--threads", "10000"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains("--threads 10000 is more than"), "{stderr}");
 }

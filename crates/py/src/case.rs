@@ -126,7 +126,7 @@ impl PyCase {
     /// Output times of the CLI (0, every `time.output_interval`, end).
     #[getter]
     fn output_times(&self) -> Vec<f64> {
-        self.inner.output_times()
+        self.inner.output_times().collect()
     }
 
     fn __repr__(&self) -> String {

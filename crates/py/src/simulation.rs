@@ -8,8 +8,8 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sphale_core::case::{AnySimulation, Case, schedule};
-use sphale_core::io::output::OutputFile;
+use sphale_core::case::{AnySimulation, Case, Schedule};
+use sphale_core::io::output::{Existing, OutputFile};
 use sphale_core::time::simulation::Simulation;
 use sphale_core::{Vector, with_simulation};
 use std::path::PathBuf;
@@ -71,6 +71,19 @@ impl PySimulation {
         if threads == Some(0) {
             return Err(PyValueError::new_err("threads must be at least 1"));
         }
+        // More threads than cores only adds waiting.
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if let Some(t) = threads.filter(|&t| t > cores) {
+            let message =
+                format!("threads={t} is more than this machine's {cores} cores; using {cores}");
+            PyErr::warn(
+                py,
+                &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(),
+                &std::ffi::CString::new(message).expect("no NUL"),
+                1,
+            )?;
+        }
+        let threads = threads.map(|t| t.min(cores));
         let c = case.inner.clone();
         let sim = py.detach(|| c.build(threads)).map_err(case_error)?;
         Ok(Self {
@@ -121,10 +134,23 @@ impl PySimulation {
             } else {
                 None
             });
-            if every.is_some_and(|e| e <= 0.0 || e.is_nan()) {
-                return Err(PyValueError::new_err("every must be a positive time"));
+            if every.is_some_and(|e| e <= 0.0 || !e.is_finite()) {
+                return Err(PyValueError::new_err(
+                    "every must be a positive, finite time",
+                ));
             }
-            schedule(this.time(), until, every)
+            let now = this.time();
+            if !until.is_finite() {
+                return Err(PyValueError::new_err(format!(
+                    "until = {until}: give a finite end time"
+                )));
+            }
+            if until < now {
+                return Err(PyValueError::new_err(format!(
+                    "until = {until} is before the simulation's time {now}; a run only goes forward"
+                )));
+            }
+            Schedule::new(now, until, every)
         };
         for target in targets {
             slf.borrow_mut().advance(py, target)?;
@@ -176,6 +202,12 @@ impl PySimulation {
     #[getter]
     fn steps(&self) -> u64 {
         with_simulation!(&self.sim, s => s.step)
+    }
+
+    /// Worker threads of this simulation.
+    #[getter]
+    fn threads(&self) -> usize {
+        with_simulation!(&self.sim, s => s.threads())
     }
 
     /// Number of particles.
@@ -410,9 +442,11 @@ impl PySimulation {
         Ok(PyArray1::from_vec(py, p))
     }
 
-    /// Appends the current state to the HDF5 file `path` (CLI layout). The first write to a
-    /// path in this simulation creates (truncates) it.
-    fn write(&mut self, path: PathBuf) -> PyResult<()> {
+    /// Appends the current state to the HDF5 file `path` (CLI layout) as its next output. A
+    /// file already there must hold this case (its outputs are kept and the new ones follow);
+    /// `overwrite=True` replaces it instead, on this simulation's first write to it.
+    #[pyo3(signature = (path, overwrite=false))]
+    fn write(&mut self, path: PathBuf, overwrite: bool) -> PyResult<()> {
         let k = match self.writers.iter().position(|(p, _)| *p == path) {
             Some(k) => k,
             None => {
@@ -421,6 +455,11 @@ impl PySimulation {
                     &self.case.text,
                     &self.case.name,
                     self.case.spec.dimension,
+                    if overwrite {
+                        Existing::Overwrite
+                    } else {
+                        Existing::Append
+                    },
                 )
                 .map_err(io_error)?;
                 self.writers.push((path, file));

@@ -165,35 +165,114 @@ impl Case {
         Ok(self)
     }
 
-    /// Output times: 0, every `output_interval`, and the end time.
-    pub fn output_times(&self) -> Vec<f64> {
+    /// Output times: 0, every `output_interval`, and the end time (generated as they are
+    /// reached; their number is at most [`validate::MAX_OUTPUTS`] + 2).
+    pub fn output_times(&self) -> impl ExactSizeIterator<Item = f64> + use<> {
         let t = &self.spec.time;
-        let mut times = vec![0.0];
-        times.extend(schedule(0.0, t.end, t.output_interval));
-        times
+        let rest = Schedule::new(0.0, t.end, t.output_interval);
+        OutputTimes { first: true, rest }
     }
 }
+
+/// 0 followed by a [`Schedule`].
+struct OutputTimes {
+    first: bool,
+    rest: Schedule,
+}
+
+impl Iterator for OutputTimes {
+    type Item = f64;
+    fn next(&mut self) -> Option<f64> {
+        if std::mem::take(&mut self.first) {
+            Some(0.0)
+        } else {
+            self.rest.next()
+        }
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = self.rest.len().saturating_add(self.first as usize);
+        (n, Some(n))
+    }
+}
+
+impl ExactSizeIterator for OutputTimes {}
 
 /// Times after `start` at which to stop: every `every` (multiples of it counted from `start`)
-/// and finally `end`, without a sliver interval before `end`.
-pub fn schedule(start: f64, end: f64, every: Option<f64>) -> Vec<f64> {
-    let mut times = Vec::new();
-    if let Some(dt) = every {
-        let n = ((end - start) / dt - 1e-9).floor().max(0.0) as usize;
-        times.extend((1..=n).map(|k| start + k as f64 * dt));
-    }
-    if end > start
-        && times
-            .last()
-            .is_none_or(|&l| (end - l).abs() > 1e-12 * end.abs())
-    {
-        times.push(end);
-    }
-    times
+/// and finally `end`, without a sliver interval before `end`. Generated one at a time, so that
+/// an end far away costs nothing until it is reached.
+#[derive(Clone, Debug)]
+pub struct Schedule {
+    start: f64,
+    end: f64,
+    every: f64,
+    /// Multiples of `every` still to give: k = next..=last.
+    next: u64,
+    last: u64,
+    /// Whether `end` itself is still to give.
+    end_pending: bool,
 }
 
+impl Schedule {
+    /// The schedule from `start` to `end`, stopping every `every` if given.
+    pub fn new(start: f64, end: f64, every: Option<f64>) -> Self {
+        let last = match every {
+            // Saturating: 1e30 / 1e-3 stops are counted as u64::MAX, never allocated.
+            Some(dt) if dt > 0.0 => ((end - start) / dt - 1e-9).floor().max(0.0) as u64,
+            _ => 0,
+        };
+        let every = every.unwrap_or(f64::INFINITY);
+        let last_multiple = start + last as f64 * every;
+        let end_pending =
+            end > start && (last == 0 || (end - last_multiple).abs() > 1e-12 * end.abs());
+        Self {
+            start,
+            end,
+            every,
+            next: 1,
+            last,
+            end_pending,
+        }
+    }
+}
+
+impl Iterator for Schedule {
+    type Item = f64;
+    fn next(&mut self) -> Option<f64> {
+        if self.next <= self.last {
+            let t = self.start + self.next as f64 * self.every;
+            self.next += 1;
+            Some(t)
+        } else if std::mem::take(&mut self.end_pending) {
+            Some(self.end)
+        } else {
+            None
+        }
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let multiples = if self.next <= self.last {
+            (self.last - self.next).saturating_add(1)
+        } else {
+            0
+        };
+        let n = multiples.saturating_add(self.end_pending as u64);
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        (n, Some(n))
+    }
+}
+
+impl ExactSizeIterator for Schedule {}
+
 fn schema_message(raw: &str) -> String {
-    let raw = raw.trim();
+    // serde names the Rust type it expected ("expected struct ResolutionSpec"); a case file
+    // has tables.
+    let mut text = raw.trim().to_string();
+    while let Some(at) = text.find("struct ") {
+        let name_end = text[at + 7..]
+            .find(|c: char| !c.is_alphanumeric())
+            .map_or(text.len(), |e| at + 7 + e);
+        text.replace_range(at..name_end, "a table");
+    }
+    let raw = text.as_str();
     if raw.starts_with("unknown field") {
         format!("{raw}; remove the key or fix its spelling")
     } else if raw.starts_with("missing field") {

@@ -10,6 +10,15 @@ use crate::particles::neighbours::MIN_PERIODIC_CELLS;
 /// Most particles a case may create (indices are 32-bit).
 pub const MAX_PARTICLES: usize = u32::MAX as usize / 2;
 
+/// Most outputs a case may ask for (`time.end / time.output_interval`): each is a full copy of
+/// the particles in the file, and more than this is a mistake in the interval, not a plan.
+pub const MAX_OUTPUTS: u64 = 100_000;
+
+/// What a fluid particle costs while running, by dimension (2D measured at 1 M particles:
+/// 2.2 kB with the neighbour rows, pair slots, fields and states; 3D has about three times the
+/// neighbours). Used only to refuse a case that cannot fit in the machine's memory.
+const BYTES_PER_PARTICLE: [f64; 2] = [2.3e3, 6.0e3];
+
 struct Checker<'a> {
     case: &'a Case,
     original: &'a str,
@@ -148,9 +157,21 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         "the free-surface threshold",
     )?;
     c.within("scheme.xsph_epsilon", sc.xsph_epsilon, 0.0, 1.0, "XSPH ε")?;
+    check_name(&c)?;
     c.positive("time.end", s.time.end, "the end time")?;
     if let Some(dt) = s.time.output_interval {
         c.positive("time.output_interval", dt, "the output interval")?;
+        let outputs = (s.time.end / dt).ceil();
+        if outputs > MAX_OUTPUTS as f64 {
+            return Err(c.fail(
+                "time.output_interval",
+                format!(
+                    "= {dt} gives {outputs:.3e} outputs to time.end = {}; at most {MAX_OUTPUTS} are allowed, make the interval at least {:.3e}",
+                    s.time.end,
+                    s.time.end / MAX_OUTPUTS as f64
+                ),
+            ));
+        }
     }
     if let Some(dt) = s.time.max_dt {
         c.positive("time.max_dt", dt, "the time-step cap")?;
@@ -240,8 +261,76 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         check_wall(&c, w, wall)?;
     }
     check_mirror_angles(&c)?;
+    check_overlaps(&c)?;
     if total > MAX_PARTICLES {
         return Err(c.fail("resolution.dx", format!("the case would create {total} particles, more than {MAX_PARTICLES}; coarsen resolution.dx")));
+    }
+    if let Some(memory) = machine_memory() {
+        let need = total as f64 * BYTES_PER_PARTICLE[s.dimension - 2];
+        if need > memory {
+            return Err(c.fail(
+                "resolution.dx",
+                format!(
+                    "the case would create {total} fluid particles, about {:.1} GB at {:.1} kB a particle, more than this machine's {:.1} GB; coarsen resolution.dx",
+                    need / 1e9,
+                    BYTES_PER_PARTICLE[s.dimension - 2] / 1e3,
+                    memory / 1e9
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The machine's physical memory in bytes (Linux `/proc/meminfo`; None elsewhere).
+fn machine_memory() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// The case name becomes the output file's name inside `--out`: it must be a plain file name,
+/// so that nothing is written outside that folder.
+fn check_name(c: &Checker<'_>) -> Result<(), CaseError> {
+    let name = &c.case.name;
+    let fix = "use letters, digits, '-', '_' and '.', not starting with '.'";
+    let bad = if name.is_empty() {
+        Some("is empty".to_string())
+    } else if name.starts_with('.') {
+        Some("starts with '.' (a hidden file, or a path up)".to_string())
+    } else if name.len() > 200 {
+        Some(format!("is {} characters long (at most 200)", name.len()))
+    } else {
+        name.chars()
+            .find(|ch| !(ch.is_alphanumeric() || matches!(ch, '-' | '_' | '.')))
+            .map(|ch| format!("contains {ch:?}, which a plain file name may not"))
+    };
+    match bad {
+        Some(why) => Err(c.fail("name", format!("= {name:?} {why}; {fix}"))),
+        None => Ok(()),
+    }
+}
+
+/// Fluid blocks may touch but not overlap: particles filled twice in the same place would
+/// double the mass there.
+fn check_overlaps(c: &Checker<'_>) -> Result<(), CaseError> {
+    let s = &c.case.spec;
+    let dx = s.resolution.dx;
+    for (b, f) in s.fluid.iter().enumerate() {
+        for (a, g) in s.fluid.iter().enumerate().take(b) {
+            // Overlapping by more than half a spacing along every axis.
+            let overlap = (0..s.dimension)
+                .all(|k| f.max[k].min(g.max[k]) - f.min[k].max(g.min[k]) > 0.5 * dx);
+            if overlap {
+                return Err(c.fail(
+                    &format!("fluid.{b}.min"),
+                    format!(
+                        "fluid block {b} overlaps fluid block {a} (their particles would be filled twice); make them touch without overlapping, or use one block with [[fluid.region]] tables"
+                    ),
+                ));
+            }
+        }
     }
     Ok(())
 }
@@ -251,10 +340,20 @@ fn check_eos(c: &Checker<'_>, prefix: &str, eos: &EosSpec) -> Result<(), CaseErr
     let key = |k: &str| format!("{prefix}{k}");
     match *eos {
         EosSpec::Tait {
-            rho0, c0, gamma, ..
+            rho0,
+            c0,
+            gamma,
+            background_pressure,
         } => {
             c.positive(&key("rho0"), rho0, "the reference density")?;
             c.positive(&key("c0"), c0, "the sound speed")?;
+            check_offset(
+                c,
+                &key("background_pressure"),
+                background_pressure,
+                rho0,
+                c0,
+            )?;
             if gamma <= 1.0 || !gamma.is_finite() {
                 return Err(c.fail(
                     &key("gamma"),
@@ -262,9 +361,10 @@ fn check_eos(c: &Checker<'_>, prefix: &str, eos: &EosSpec) -> Result<(), CaseErr
                 ));
             }
         }
-        EosSpec::Linear { rho0, c0, .. } => {
+        EosSpec::Linear { rho0, c0, p0 } => {
             c.positive(&key("rho0"), rho0, "the reference density")?;
             c.positive(&key("c0"), c0, "the sound speed")?;
+            check_offset(c, &key("p0"), p0, rho0, c0)?;
         }
         EosSpec::IdealGas { rho0, p0, gamma } => {
             c.positive(&key("rho0"), rho0, "the reference density")?;
@@ -278,6 +378,28 @@ fn check_eos(c: &Checker<'_>, prefix: &str, eos: &EosSpec) -> Result<(), CaseErr
         }
     }
     Ok(())
+}
+
+/// A pressure added to a barotropic law: finite, and within ±ρ0c0² (beyond that it is no
+/// longer an offset but a different fluid, and the scheme's pressure scales lose their meaning).
+fn check_offset(
+    c: &Checker<'_>,
+    key: &str,
+    value: f64,
+    rho0: f64,
+    c0: f64,
+) -> Result<(), CaseError> {
+    let scale = rho0 * c0 * c0;
+    if value.is_finite() && value.abs() <= scale {
+        Ok(())
+    } else {
+        Err(c.fail(
+            key,
+            format!(
+                "= {value}: the pressure offset must be a finite number within ±ρ0c0² = ±{scale:e} Pa (0 for a free surface)"
+            ),
+        ))
+    }
 }
 
 /// Checks `[eos]` or the `[[material]]` tables (one of them, at most two materials, unique

@@ -28,43 +28,94 @@ pub struct OutputError {
     pub message: String,
 }
 
-/// One row of the diagnostics table.
-#[derive(Clone, Debug)]
-struct Row {
-    time: f64,
-    step: u64,
-    columns: Vec<(&'static str, Vec<f64>)>,
-}
-
 /// An open run file.
 pub struct OutputFile {
     file: hdf5::File,
     path: PathBuf,
     dimension: usize,
-    frames: Vec<(String, f64, usize)>,
-    rows: Vec<Row>,
+    /// Outputs in the file so far.
+    outputs: usize,
     /// Whether the frames hold `y` and `alpha` (two fluids).
     mixture: bool,
 }
 
+/// What [`OutputFile::create`] does with a file already at the path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Existing {
+    /// Refuse: an earlier result is never replaced unless asked.
+    Refuse,
+    /// Replace it (`--overwrite`).
+    Overwrite,
+    /// Add the new outputs after its own (it must hold the same case).
+    Append,
+}
+
+/// Rows of the diagnostics datasets per HDF5 chunk (they grow by one row per output).
+const DIAGNOSTICS_CHUNK: usize = 64;
+
+/// The closing tags of the XDMF sidecar, which every output is inserted before.
+const XDMF_FOOTER: &str = "  </Grid>\n </Domain>\n</Xdmf>\n";
+
+fn output_error(path: &Path, message: impl std::fmt::Display) -> OutputError {
+    OutputError {
+        path: path.display().to_string(),
+        message: message.to_string(),
+    }
+}
+
+/// Fails, before anything is touched, if another program holds `path` open through HDF5 (a
+/// run writing it, h5py or ParaView reading it): HDF5 locks the files it opens with `flock`,
+/// and truncating a file first and finding the lock after would destroy the other's data.
+fn ensure_not_open_elsewhere(path: &Path) -> Result<(), OutputError> {
+    let file = match std::fs::OpenOptions::new().read(true).open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(output_error(path, format!("cannot open it: {e}"))),
+    };
+    match file.try_lock() {
+        Ok(()) => Ok(()),
+        Err(std::fs::TryLockError::WouldBlock) => Err(output_error(
+            path,
+            "is open elsewhere (a run writing it, h5py, ParaView, or a file read with sphale.read and still referenced); close it there or choose another output path — the file was not touched",
+        )),
+        Err(std::fs::TryLockError::Error(e)) => {
+            Err(output_error(path, format!("cannot lock it: {e}")))
+        }
+    }
+}
+
 impl OutputFile {
-    /// Creates (truncates) `path` and writes the root attributes.
+    /// Opens `path` for a run's outputs. A new file gets the root attributes; an existing one
+    /// is refused, replaced or appended to as `existing` says, and never touched while another
+    /// program has it open.
     pub fn create(
         path: &Path,
         case_text: &str,
         case_name: &str,
         dimension: usize,
+        existing: Existing,
     ) -> Result<Self, OutputError> {
-        let err = |e: hdf5::Error| OutputError {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        };
+        let exists = path.exists();
+        if exists {
+            if path.is_dir() {
+                return Err(output_error(path, "is a folder, not a file"));
+            }
+            if existing == Existing::Refuse {
+                return Err(output_error(
+                    path,
+                    "already holds a result; pass --overwrite (Python: overwrite=True) to replace it, or choose another --out",
+                ));
+            }
+            ensure_not_open_elsewhere(path)?;
+            if existing == Existing::Append {
+                return Self::append(path, case_text, dimension);
+            }
+        }
+        let err = |e: hdf5::Error| output_error(path, e);
         let file = hdf5::File::create(path).map_err(err)?;
         let text = |s: &str| {
-            s.parse::<VarLenUnicode>().map_err(|e| OutputError {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })
+            s.parse::<VarLenUnicode>()
+                .map_err(|e| output_error(path, e))
         };
         file.new_attr::<VarLenUnicode>()
             .create("case_toml")
@@ -88,14 +139,46 @@ impl OutputFile {
             .map_err(err)?;
         file.create_group("output").map_err(err)?;
         file.create_group("diagnostics").map_err(err)?;
-        Ok(Self {
+        let out = Self {
             file,
             path: path.to_path_buf(),
             dimension,
-            frames: Vec::new(),
-            rows: Vec::new(),
+            outputs: 0,
             mixture: false,
-        })
+        };
+        out.rewrite_xdmf(&[])
+            .map_err(|e| output_error(&out.xdmf_path(), e))?;
+        Ok(out)
+    }
+
+    /// Reopens a run file to add outputs after its own; it must hold the same case.
+    fn append(path: &Path, case_text: &str, dimension: usize) -> Result<Self, OutputError> {
+        let index = RunFile::open(path)?;
+        if index.case_toml != case_text || index.dimension != dimension {
+            return Err(output_error(
+                path,
+                "holds a run of another case; choose another path, or pass overwrite=True to replace it",
+            ));
+        }
+        let mixture = match index.frames.first() {
+            Some(_) => index.frame(0)?.y.is_some(),
+            None => false,
+        };
+        let frames: Vec<(String, f64, usize)> = (0..index.frames.len())
+            .map(|k| Ok((index.frames[k].0.clone(), index.frames[k].1, index.len(k)?)))
+            .collect::<Result<_, OutputError>>()?;
+        drop(index);
+        let file = hdf5::File::open_rw(path).map_err(|e| output_error(path, e))?;
+        let out = Self {
+            file,
+            path: path.to_path_buf(),
+            dimension,
+            outputs: frames.len(),
+            mixture,
+        };
+        out.rewrite_xdmf(&frames)
+            .map_err(|e| output_error(&out.xdmf_path(), e))?;
+        Ok(out)
     }
 
     /// Path of the HDF5 file.
@@ -108,33 +191,31 @@ impl OutputFile {
         self.path.with_extension("xdmf")
     }
 
-    /// Writes the current state of `sim` as the next output, then the diagnostics table, then
-    /// flushes and rewrites the XDMF sidecar.
+    /// Writes the current state of `sim` as the next output, adds its row to the diagnostics,
+    /// flushes, and adds the output to the XDMF sidecar.
     pub fn write<const D: usize>(
         &mut self,
         sim: &Simulation<D>,
         diagnostics: &Diagnostics<D>,
     ) -> Result<(), OutputError> {
-        self.write_frame(sim, diagnostics)
-            .map_err(|e| OutputError {
-                path: self.path.display().to_string(),
-                message: e.to_string(),
-            })?;
-        self.write_xdmf().map_err(|e| OutputError {
-            path: self.xdmf_path().display().to_string(),
-            message: e.to_string(),
-        })
+        let frame = self
+            .write_frame(sim, diagnostics)
+            .map_err(|e| output_error(&self.path, e))?;
+        self.append_xdmf(&frame)
+            .map_err(|e| output_error(&self.xdmf_path(), e))
     }
 
     fn write_frame<const D: usize>(
         &mut self,
         sim: &Simulation<D>,
         d: &Diagnostics<D>,
-    ) -> hdf5::Result<()> {
+    ) -> hdf5::Result<(String, f64, usize)> {
         let p = &sim.particles;
         let order = p.id_order();
         let n = order.len();
-        let name = format!("{:06}", self.frames.len());
+        // At least six digits; wider names sort after narrower ones (RunFile::open orders by
+        // number, not by name).
+        let name = format!("{:06}", self.outputs);
         let group = self.file.group("output")?.create_group(&name)?;
         group
             .new_attr::<f64>()
@@ -182,49 +263,56 @@ impl OutputFile {
             .new_dataset_builder()
             .with_data(&kinds)
             .create("kind")?;
-        self.frames.push((name, sim.time, n));
-        self.rows.push(Row {
-            time: d.time,
-            step: d.step,
-            columns: d.columns(),
-        });
-        self.write_diagnostics()?;
-        self.file.flush()
+        self.append_diagnostics(d)?;
+        self.outputs += 1;
+        self.file.flush()?;
+        Ok((name, sim.time, n))
     }
 
-    fn write_diagnostics(&self) -> hdf5::Result<()> {
+    /// Adds one row to every diagnostics dataset (created resizable on the first output), so
+    /// that an output costs the same at the millionth as at the first.
+    fn append_diagnostics<const D: usize>(&self, d: &Diagnostics<D>) -> hdf5::Result<()> {
         let g = self.file.group("diagnostics")?;
-        let replace = |name: &str| -> hdf5::Result<()> {
-            if g.link_exists(name) {
-                g.unlink(name)?;
-            }
-            Ok(())
-        };
-        let n = self.rows.len();
-        replace("time")?;
-        let times = Array1::from_iter(self.rows.iter().map(|r| r.time));
-        g.new_dataset_builder().with_data(&times).create("time")?;
-        replace("step")?;
-        let steps = Array1::from_iter(self.rows.iter().map(|r| r.step));
-        g.new_dataset_builder().with_data(&steps).create("step")?;
-        let Some(first) = self.rows.first() else {
-            return Ok(());
-        };
-        for (c, (name, values)) in first.columns.iter().enumerate() {
-            replace(name)?;
-            if values.len() == 1 {
-                let data = Array1::from_iter(self.rows.iter().map(|r| r.columns[c].1[0]));
-                g.new_dataset_builder().with_data(&data).create(*name)?;
+        let row = self.outputs;
+        let mut columns = vec![("time", vec![d.time]), ("step", vec![d.step as f64])];
+        columns.extend(d.columns());
+        for (name, values) in columns {
+            let width = values.len();
+            let ds = if g.link_exists(name) {
+                g.dataset(name)?
+            } else if name == "step" {
+                g.new_dataset::<u64>()
+                    .chunk(DIAGNOSTICS_CHUNK)
+                    .shape(0..)
+                    .create(name)?
+            } else if width == 1 {
+                g.new_dataset::<f64>()
+                    .chunk(DIAGNOSTICS_CHUNK)
+                    .shape(0..)
+                    .create(name)?
             } else {
-                let data =
-                    Array2::from_shape_fn((n, values.len()), |(k, a)| self.rows[k].columns[c].1[a]);
-                g.new_dataset_builder().with_data(&data).create(*name)?;
+                g.new_dataset::<f64>()
+                    .chunk((DIAGNOSTICS_CHUNK, width))
+                    .shape((0.., width))
+                    .create(name)?
+            };
+            if name == "step" {
+                ds.resize(row + 1)?;
+                ds.write_slice(&[d.step], row..row + 1)?;
+            } else if width == 1 {
+                ds.resize(row + 1)?;
+                ds.write_slice(&values, row..row + 1)?;
+            } else {
+                ds.resize((row + 1, width))?;
+                let data = Array2::from_shape_vec((1, width), values).expect("one row");
+                ds.write_slice(&data, (row..row + 1, ..))?;
             }
         }
         Ok(())
     }
 
-    fn write_xdmf(&self) -> std::io::Result<()> {
+    /// The XDMF description of one output.
+    fn xdmf_grid(&self, (name, time, n): &(String, f64, usize)) -> String {
         let h5 = self
             .path
             .file_name()
@@ -232,50 +320,75 @@ impl OutputFile {
             .unwrap_or_default();
         let d = self.dimension;
         let geometry = if d == 2 { "XY" } else { "XYZ" };
+        let item = |field: &str, dims: &str, ty: &str, prec: usize| {
+            format!(
+                "<DataItem Dimensions=\"{dims}\" NumberType=\"{ty}\" Precision=\"{prec}\" Format=\"HDF\">{h5}:/output/{name}/{field}</DataItem>"
+            )
+        };
+        let mut xml = format!(
+            "   <Grid Name=\"{name}\" GridType=\"Uniform\">\n    <Time Value=\"{time:e}\"/>\n"
+        );
+        xml.push_str(&format!("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\"/>\n"));
+        xml.push_str(&format!(
+            "    <Geometry GeometryType=\"{geometry}\">{}</Geometry>\n",
+            item("x", &format!("{n} {d}"), "Float", 8)
+        ));
+        xml.push_str(&format!(
+            "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n",
+            item("v", &format!("{n} {d}"), "Float", 8)
+        ));
+        let fractions: &[&str] = if self.mixture { &["y", "alpha"] } else { &[] };
+        for field in ["rho", "p", "omega", "m"].iter().chain(fractions) {
+            xml.push_str(&format!(
+                "    <Attribute Name=\"{field}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+                item(field, &n.to_string(), "Float", 8)
+            ));
+        }
+        xml.push_str(&format!(
+            "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+            item("id", &n.to_string(), "UInt", 8)
+        ));
+        xml.push_str(&format!(
+            "    <Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
+            item("kind", &n.to_string(), "UChar", 1)
+        ));
+        xml.push_str("   </Grid>\n");
+        xml
+    }
+
+    /// Writes the whole sidecar (at creation and when appending to a file): written then
+    /// renamed, so ParaView never sees half of it.
+    fn rewrite_xdmf(&self, frames: &[(String, f64, usize)]) -> std::io::Result<()> {
         let mut xml = String::from(
             "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
         );
-        for (name, time, n) in &self.frames {
-            let item = |field: &str, dims: &str, ty: &str, prec: usize| {
-                format!(
-                    "<DataItem Dimensions=\"{dims}\" NumberType=\"{ty}\" Precision=\"{prec}\" Format=\"HDF\">{h5}:/output/{name}/{field}</DataItem>"
-                )
-            };
-            xml.push_str(&format!(
-                "   <Grid Name=\"{name}\" GridType=\"Uniform\">\n    <Time Value=\"{time:e}\"/>\n"
-            ));
-            xml.push_str(&format!("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\"/>\n"));
-            xml.push_str(&format!(
-                "    <Geometry GeometryType=\"{geometry}\">{}</Geometry>\n",
-                item("x", &format!("{n} {d}"), "Float", 8)
-            ));
-            xml.push_str(&format!(
-                "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n",
-                item("v", &format!("{n} {d}"), "Float", 8)
-            ));
-            let fractions: &[&str] = if self.mixture { &["y", "alpha"] } else { &[] };
-            for field in ["rho", "p", "omega", "m"].iter().chain(fractions) {
-                xml.push_str(&format!(
-                    "    <Attribute Name=\"{field}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
-                    item(field, &n.to_string(), "Float", 8)
-                ));
-            }
-            xml.push_str(&format!(
-                "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
-                item("id", &n.to_string(), "UInt", 8)
-            ));
-            xml.push_str(&format!(
-                "    <Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n",
-                item("kind", &n.to_string(), "UChar", 1)
-            ));
-            xml.push_str("   </Grid>\n");
+        for frame in frames {
+            xml.push_str(&self.xdmf_grid(frame));
         }
-        xml.push_str("  </Grid>\n </Domain>\n</Xdmf>\n");
-        // Write then rename, so ParaView never sees a half-written sidecar.
+        xml.push_str(XDMF_FOOTER);
         let target = self.xdmf_path();
         let tmp = target.with_extension("xdmf.tmp");
         std::fs::write(&tmp, xml)?;
         std::fs::rename(tmp, target)
+    }
+
+    /// Adds one output to the sidecar in place, before its closing tags: rewriting it whole
+    /// at every output would make a long run's outputs cost the square of their number.
+    fn append_xdmf(&self, frame: &(String, f64, usize)) -> std::io::Result<()> {
+        use std::io::{Seek, SeekFrom, Write};
+        let mut f = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(self.xdmf_path())?;
+        let len = f.metadata()?.len();
+        let body = len.checked_sub(XDMF_FOOTER.len() as u64).ok_or_else(|| {
+            std::io::Error::new(std::io::ErrorKind::InvalidData, "the sidecar is truncated")
+        })?;
+        f.seek(SeekFrom::Start(body))?;
+        let mut tail = self.xdmf_grid(frame);
+        tail.push_str(XDMF_FOOTER);
+        f.write_all(tail.as_bytes())?;
+        f.sync_data()
     }
 }
 
@@ -329,7 +442,19 @@ impl RunFile {
             path: path.display().to_string(),
             message: format!("not a sphale run file: {e}"),
         };
-        let file = hdf5::File::open(path).map_err(err)?;
+        // HDF5 refuses a file another process is writing (it holds a lock on it); say so
+        // rather than call it no run file. In this process (Simulation.write) it is shared.
+        let file = hdf5::File::open(path).map_err(|e| {
+            let probe = std::fs::File::open(path).map_err(|e| output_error(path, e));
+            match probe.map(|f| f.try_lock_shared()) {
+                Ok(Err(std::fs::TryLockError::WouldBlock)) => output_error(
+                    path,
+                    "is being written by another program (a run still going?); read it once that has finished, or read a copy",
+                ),
+                Err(missing) => missing,
+                _ => err(e),
+            }
+        })?;
         let text = |name: &str| -> Result<String, OutputError> {
             let v: VarLenUnicode = file.attr(name).map_err(err)?.read_scalar().map_err(err)?;
             Ok(v.as_str().to_string())
@@ -357,6 +482,8 @@ impl RunFile {
                 .map_err(err)?;
             frames.push((name, time, step));
         }
+        // By number: past 999 999 outputs the names grow a digit and sort out of order.
+        frames.sort_by_key(|(name, _, _)| (name.len(), name.clone()));
         Ok(Self {
             file,
             path: path.to_path_buf(),
@@ -372,6 +499,29 @@ impl RunFile {
             path: self.path.display().to_string(),
             message: e.to_string(),
         }
+    }
+
+    /// Number of particles in output `k`.
+    pub fn len(&self, k: usize) -> Result<usize, OutputError> {
+        let name = &self.frame_name(k)?;
+        let ds = self
+            .file
+            .dataset(&format!("output/{name}/rho"))
+            .map_err(|e| self.error(e))?;
+        Ok(ds.size())
+    }
+
+    fn frame_name(&self, k: usize) -> Result<String, OutputError> {
+        self.frames
+            .get(k)
+            .map(|f| f.0.clone())
+            .ok_or_else(|| OutputError {
+                path: self.path.display().to_string(),
+                message: format!(
+                    "output {k} does not exist; the file has {}",
+                    self.frames.len()
+                ),
+            })
     }
 
     /// Reads output `k` (0-based).

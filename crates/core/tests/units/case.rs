@@ -1,6 +1,7 @@
 use sphale_core::case::*;
 
-const MINIMAL: &str = r#"
+/// The smallest valid case: a periodic box of water (also used by `output.rs`).
+pub const MINIMAL: &str = r#"
 dimension = 2
 [domain]
 min = [0.0, 0.0]
@@ -132,7 +133,26 @@ fn material_errors_name_the_key_and_the_fix() {
 #[test]
 fn output_times_include_start_and_end() {
     let c = parse(MINIMAL, &["time.output_interval=0.03"]).unwrap();
-    let t = c.output_times();
+    assert_eq!(c.output_times().len(), 5);
+    let t: Vec<f64> = c.output_times().collect();
     assert_eq!(t.len(), 5);
-    assert!((t[3] - 0.09).abs() < 1e-15 && t[4] == 0.1);
+    assert!(t[0] == 0.0 && (t[3] - 0.09).abs() < 1e-15 && t[4] == 0.1);
+}
+
+/// A schedule is generated as it is consumed: 1e33 stops cost nothing until reached (the
+/// list of every time once panicked on its capacity), and it ends exactly at `end`.
+#[test]
+fn schedules_are_lazy_and_end_at_the_end() {
+    let mut far = Schedule::new(0.0, 1e30, Some(1e-3));
+    assert_eq!(far.len(), usize::MAX);
+    assert_eq!(far.next(), Some(1e-3));
+    assert_eq!(far.next(), Some(2e-3));
+    let near: Vec<f64> = Schedule::new(1.0, 1.25, Some(0.1)).collect();
+    assert_eq!(near.len(), 3);
+    assert!((near[1] - 1.2).abs() < 1e-15 && near[2] == 1.25);
+    // No sliver interval: an end within round-off of a multiple is that multiple.
+    let exact: Vec<f64> = Schedule::new(0.0, 0.3, Some(0.1)).collect();
+    assert_eq!(exact.len(), 3);
+    assert_eq!(Schedule::new(0.0, 0.3, None).collect::<Vec<_>>(), [0.3]);
+    assert_eq!(Schedule::new(0.3, 0.3, Some(0.1)).count(), 0);
 }

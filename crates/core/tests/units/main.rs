@@ -15,6 +15,7 @@ mod mirror;
 mod mixture;
 mod muscl;
 mod neighbours;
+mod output;
 mod profiles;
 mod renormalisation;
 mod sensors;

@@ -121,8 +121,14 @@ class Simulation:
     @property
     def neighbour_searches(self) -> int:
         """Cell searches for the neighbour candidates so far (fewer than the evaluations)."""
-    def write(self, path: _Path) -> None:
-        """Appends the current state to an HDF5 file in the CLI's layout (created on first write)."""
+    @property
+    def threads(self) -> int:
+        """Worker threads (at most the machine's cores)."""
+    def write(self, path: _Path, overwrite: bool = False) -> None:
+        """Appends the current state to an HDF5 file in the CLI's layout as its next output. A
+        file already there must hold this case (else OSError); ``overwrite=True`` replaces it on
+        this simulation's first write to it. A file open in another program raises OSError and
+        is not touched."""
 
 class Results:
     """A run file read back."""
