@@ -46,9 +46,25 @@ enum Command {
     },
 }
 
-/// Exit codes: 0 success, 1 output failure, 2 bad input, 3 unstable run, 130 interrupted.
+/// Exit code of an internal error (a bug): EX_SOFTWARE of sysexits.h.
+const INTERNAL_ERROR: u8 = 70;
+
+/// Exit codes: 0 success, 1 output failure, 2 bad input, 3 unstable run, 70 internal error,
+/// 130 interrupted.
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A panic is a bug in sphale, never the user's fault: say so in one line, without the
+    // backtrace note, and exit with a code of its own (outputs already written are complete,
+    // as each is flushed).
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!(
+            "error: internal error in sphale ({info}); please report it with the case file and the command"
+        );
+    }));
+    std::panic::catch_unwind(|| dispatch(cli)).unwrap_or(ExitCode::from(INTERNAL_ERROR))
+}
+
+fn dispatch(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Run {
             case,

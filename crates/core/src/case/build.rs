@@ -631,12 +631,17 @@ fn layered_density<const D: usize, E: Material>(
         }
     };
     let step = case.spec.resolution.dx / 8.0;
+    // Above the block nothing changes along the vertical: the samples start at its top, so
+    // that a surface far above costs one layer, not (surface − top)/step samples.
+    let block_top: f64 = (0..D)
+        .map(|a| (block.min[a] * up[a]).max(block.max[a] * up[a]))
+        .sum();
     let mut top = surface.max(height);
     let mut y = fraction_at(top - 1e-12 * step.max(1.0));
     let mut p = eos.state(eos.rest_density(y), y).p;
     while top > height {
         // The bottom of this layer: the next sample of another fluid, refined.
-        let mut bottom = (top - step).max(height);
+        let mut bottom = (top - step).min(block_top).max(height);
         while bottom > height && fraction_at(bottom) == y {
             bottom = (bottom - step).max(height);
         }

@@ -11,6 +11,7 @@ pub mod wall_lattice;
 
 pub use build::AnySimulation;
 pub use spec::CaseSpec;
+pub use validate::{MAX_OUTPUTS, MAX_PARTICLES};
 
 use std::fmt;
 use std::path::Path;

@@ -4,6 +4,7 @@
 //! with its own tests in it.
 
 mod case;
+mod case_fuzz;
 mod diagnostics;
 mod eos;
 mod exact_riemann;
