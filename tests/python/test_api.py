@@ -125,6 +125,7 @@ def test_particles_from_arrays_conserve_mass_and_momentum():
         ({"positions": np.full((2, 2), 0.5), "density": np.ones(3)}, "density"),
         ({"positions": np.array([[0.5, 1.5]])}, "outside the domain"),
         ({"positions": np.full((1, 2), 0.5), "density": [-1.0]}, "positive"),
+        ({"positions": np.array([[0.5, 0.5], [0.2, 0.3], [0.5, 0.5]])}, "particles 0 and 2 are at the same position"),
     ],
 )
 def test_bad_arrays_raise_case_error(kwargs, message):

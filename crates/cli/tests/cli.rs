@@ -718,6 +718,44 @@ fn overlapping_fluid_blocks_are_refused() {
     );
 }
 
+/// Fluid may not start inside a solid block or in a tank's closed walls.
+#[test]
+fn fluid_inside_walls_is_refused() {
+    let open = ["--set", "domain.periodic=[false, false]"];
+    let inside = format!("{GOOD}[[wall]]\ntype = \"block\"\nmin = [0.2, 0.2]\nmax = [0.5, 0.5]\n");
+    assert_refused(
+        "block-in-fluid",
+        &inside,
+        &open,
+        &["wall.0.min", "overlaps fluid block 0"],
+    );
+    let small = format!("{GOOD}[[wall]]\ntype = \"tank\"\nmin = [0.0, 0.0]\nmax = [0.6, 1.0]\n");
+    assert_refused(
+        "fluid-through-tank",
+        &small,
+        &open,
+        &["fluid.0.max", "closed sides", "axis 0"],
+    );
+    // Through an open side is fine: the tank holds the fluid below an open top.
+    let dir = scratch("open-top");
+    let case = dir.join("case.toml");
+    let low = format!(
+        "{GOOD}[[wall]]\ntype = \"tank\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.6]\nopen = [\"y_max\"]\n"
+    );
+    std::fs::write(&case, low).unwrap();
+    let (code, stderr) = sphale_code(&[
+        "check",
+        case.to_str().unwrap(),
+        "--set",
+        "domain.periodic=[false, false]",
+        "--set",
+        "domain.max=[1.5, 1.5]",
+        "--set",
+        "domain.min=[-0.5, -0.5]",
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
 /// A case too large for the machine's memory is refused with the number, before any
 /// particle is made.
 #[test]

@@ -312,23 +312,60 @@ fn check_name(c: &Checker<'_>) -> Result<(), CaseError> {
     }
 }
 
-/// Fluid blocks may touch but not overlap: particles filled twice in the same place would
-/// double the mass there.
+/// Fluid blocks may touch but not overlap (particles filled twice in the same place would
+/// double the mass there), and no fluid may lie inside a solid block or in the wall layers of
+/// a tank's closed sides (it would start inside the wall and be blown out of it).
 fn check_overlaps(c: &Checker<'_>) -> Result<(), CaseError> {
     let s = &c.case.spec;
-    let dx = s.resolution.dx;
+    let half = 0.5 * s.resolution.dx;
+    let d = s.dimension;
+    // By how much [min, max] boxes overlap along every axis (negative: apart along one).
+    let overlap = |a_min: &[f64], a_max: &[f64], b_min: &[f64], b_max: &[f64]| {
+        (0..d)
+            .map(|k| a_max[k].min(b_max[k]) - a_min[k].max(b_min[k]))
+            .fold(f64::INFINITY, f64::min)
+    };
     for (b, f) in s.fluid.iter().enumerate() {
         for (a, g) in s.fluid.iter().enumerate().take(b) {
-            // Overlapping by more than half a spacing along every axis.
-            let overlap = (0..s.dimension)
-                .all(|k| f.max[k].min(g.max[k]) - f.min[k].max(g.min[k]) > 0.5 * dx);
-            if overlap {
+            if overlap(&f.min, &f.max, &g.min, &g.max) > half {
                 return Err(c.fail(
                     &format!("fluid.{b}.min"),
                     format!(
                         "fluid block {b} overlaps fluid block {a} (their particles would be filled twice); make them touch without overlapping, or use one block with [[fluid.region]] tables"
                     ),
                 ));
+            }
+        }
+        for (w, wall) in s.wall.iter().enumerate() {
+            match wall {
+                WallSpec::Block { min, max, .. } if overlap(&f.min, &f.max, min, max) > half => {
+                    return Err(c.fail(
+                        &format!("wall.{w}.min"),
+                        format!(
+                            "the solid block wall.{w} overlaps fluid block {b}; fluid would start inside the solid — shrink one of them"
+                        ),
+                    ));
+                }
+                WallSpec::Tank { min, max, open, .. }
+                    if overlap(&f.min, &f.max, min, max) > half =>
+                {
+                    for k in 0..d {
+                        let low_closed = !open.iter().any(|side| side.axis() == (k, false));
+                        let high_closed = !open.iter().any(|side| side.axis() == (k, true));
+                        if (low_closed && f.min[k] < min[k] - half)
+                            || (high_closed && f.max[k] > max[k] + half)
+                        {
+                            return Err(c.fail(
+                                &format!("fluid.{b}.max"),
+                                format!(
+                                    "fluid block {b} reaches through the closed sides of the tank wall.{w} along axis {k} (tank inside [{}, {}], block [{}, {}]); keep the fluid inside the tank",
+                                    min[k], max[k], f.min[k], f.max[k]
+                                ),
+                            ));
+                        }
+                    }
+                }
+                _ => {}
             }
         }
     }
@@ -873,6 +910,14 @@ pub fn particles(case: &Case, input: &super::ParticleInput) -> Result<(), CaseEr
         ));
     }
     let dom = &case.spec.domain;
+    duplicates(case, &input.positions).map_or(Ok(()), |(i, j)| {
+        Err(fail(
+            "positions",
+            format!(
+                "particles {j} and {i} are at the same position (closer than 1e-6 resolution.dx); give each particle its own place"
+            ),
+        ))
+    })?;
     for (i, x) in input.positions.chunks_exact(d).enumerate() {
         for a in 0..d {
             if x[a] < dom.min[a] || x[a] > dom.max[a] {
@@ -887,4 +932,40 @@ pub fn particles(case: &Case, input: &super::ParticleInput) -> Result<(), CaseEr
         }
     }
     Ok(())
+}
+
+/// The first pair of caller-given particles closer than 10⁻⁶ Δx, found through cells of size
+/// Δx (only a cell's own particles and those of the cells beside it are compared).
+fn duplicates(case: &Case, positions: &[f64]) -> Option<(usize, usize)> {
+    let d = case.spec.dimension;
+    let dx = case.spec.resolution.dx;
+    let limit = (1e-6 * dx).powi(2);
+    let cell = |x: &[f64]| -> Vec<i64> { x.iter().map(|v| (v / dx).floor() as i64).collect() };
+    let mut cells: std::collections::HashMap<Vec<i64>, Vec<usize>> = Default::default();
+    for (i, x) in positions.chunks_exact(d).enumerate() {
+        cells.entry(cell(x)).or_default().push(i);
+    }
+    let near = |i: usize, j: usize| {
+        let (a, b) = (
+            &positions[i * d..(i + 1) * d],
+            &positions[j * d..(j + 1) * d],
+        );
+        a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>() < limit
+    };
+    for (i, x) in positions.chunks_exact(d).enumerate() {
+        let home = cell(x);
+        // The 3^d cells around the particle's own.
+        for offset in 0..3usize.pow(d as u32) {
+            let key: Vec<i64> = (0..d)
+                .map(|a| home[a] + (offset / 3usize.pow(a as u32) % 3) as i64 - 1)
+                .collect();
+            if let Some(j) = cells
+                .get(&key)
+                .and_then(|list| list.iter().copied().find(|&j| j < i && near(i, j)))
+            {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
