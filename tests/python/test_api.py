@@ -406,3 +406,25 @@ def test_more_threads_than_cores_warn_and_are_capped():
     with pytest.warns(RuntimeWarning, match="cores"):
         sim = sphale.Simulation(sphale.Case.from_dict(BOX), threads=10_000)
     assert sim.threads <= os.cpu_count()
+
+
+def test_reading_a_file_a_run_is_writing_says_so(tmp_path):
+    out = tmp_path / "live"
+    run = subprocess.Popen(
+        [sphale_binary(), "run", SHOCK_TUBE, "--out", out, "--quiet", "--threads", "1", "--set=time.end=100", "--set=time.output_interval=10",
+         *[f"--set={k}={v}".replace(" ", "") for k, v in COARSE.items()]],
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        path = out / "shock_tube.h5"
+        for _ in range(400):
+            if path.exists():
+                break
+            threading.Event().wait(0.025)
+        threading.Event().wait(0.3)
+        with pytest.raises(OSError, match="being written by another program"):
+            sphale.read(path)
+    finally:
+        run.send_signal(signal.SIGINT)
+        run.wait(timeout=60)
+    assert len(sphale.read(path)) == 2  # the start and the interrupted state

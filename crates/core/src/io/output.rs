@@ -33,8 +33,8 @@ pub struct OutputFile {
     file: hdf5::File,
     path: PathBuf,
     dimension: usize,
-    /// Outputs in the file so far.
-    outputs: usize,
+    /// Outputs in the file so far (name, time, particles), for the XDMF sidecar.
+    frames: Vec<(String, f64, usize)>,
     /// Whether the frames hold `y` and `alpha` (two fluids).
     mixture: bool,
 }
@@ -143,10 +143,10 @@ impl OutputFile {
             file,
             path: path.to_path_buf(),
             dimension,
-            outputs: 0,
+            frames: Vec::new(),
             mixture: false,
         };
-        out.rewrite_xdmf(&[])
+        out.rewrite_xdmf()
             .map_err(|e| output_error(&out.xdmf_path(), e))?;
         Ok(out)
     }
@@ -173,10 +173,10 @@ impl OutputFile {
             file,
             path: path.to_path_buf(),
             dimension,
-            outputs: frames.len(),
+            frames,
             mixture,
         };
-        out.rewrite_xdmf(&frames)
+        out.rewrite_xdmf()
             .map_err(|e| output_error(&out.xdmf_path(), e))?;
         Ok(out)
     }
@@ -201,7 +201,9 @@ impl OutputFile {
         let frame = self
             .write_frame(sim, diagnostics)
             .map_err(|e| output_error(&self.path, e))?;
+        // A sidecar moved, deleted or edited during the run is written afresh.
         self.append_xdmf(&frame)
+            .or_else(|_| self.rewrite_xdmf())
             .map_err(|e| output_error(&self.xdmf_path(), e))
     }
 
@@ -215,7 +217,7 @@ impl OutputFile {
         let n = order.len();
         // At least six digits; wider names sort after narrower ones (RunFile::open orders by
         // number, not by name).
-        let name = format!("{:06}", self.outputs);
+        let name = format!("{:06}", self.frames.len());
         let group = self.file.group("output")?.create_group(&name)?;
         group
             .new_attr::<f64>()
@@ -264,7 +266,7 @@ impl OutputFile {
             .with_data(&kinds)
             .create("kind")?;
         self.append_diagnostics(d)?;
-        self.outputs += 1;
+        self.frames.push((name.clone(), sim.time, n));
         self.file.flush()?;
         Ok((name, sim.time, n))
     }
@@ -273,7 +275,7 @@ impl OutputFile {
     /// that an output costs the same at the millionth as at the first.
     fn append_diagnostics<const D: usize>(&self, d: &Diagnostics<D>) -> hdf5::Result<()> {
         let g = self.file.group("diagnostics")?;
-        let row = self.outputs;
+        let row = self.frames.len();
         let mut columns = vec![("time", vec![d.time]), ("step", vec![d.step as f64])];
         columns.extend(d.columns());
         for (name, values) in columns {
@@ -358,11 +360,11 @@ impl OutputFile {
 
     /// Writes the whole sidecar (at creation and when appending to a file): written then
     /// renamed, so ParaView never sees half of it.
-    fn rewrite_xdmf(&self, frames: &[(String, f64, usize)]) -> std::io::Result<()> {
+    fn rewrite_xdmf(&self) -> std::io::Result<()> {
         let mut xml = String::from(
             "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
         );
-        for frame in frames {
+        for frame in &self.frames {
             xml.push_str(&self.xdmf_grid(frame));
         }
         xml.push_str(XDMF_FOOTER);
@@ -373,17 +375,25 @@ impl OutputFile {
     }
 
     /// Adds one output to the sidecar in place, before its closing tags: rewriting it whole
-    /// at every output would make a long run's outputs cost the square of their number.
+    /// at every output would make a long run's outputs cost the square of their number. Fails
+    /// (and touches nothing) unless the file ends with those tags.
     fn append_xdmf(&self, frame: &(String, f64, usize)) -> std::io::Result<()> {
-        use std::io::{Seek, SeekFrom, Write};
+        use std::io::{Read, Seek, SeekFrom, Write};
         let mut f = std::fs::OpenOptions::new()
             .read(true)
             .write(true)
             .open(self.xdmf_path())?;
         let len = f.metadata()?.len();
-        let body = len.checked_sub(XDMF_FOOTER.len() as u64).ok_or_else(|| {
-            std::io::Error::new(std::io::ErrorKind::InvalidData, "the sidecar is truncated")
-        })?;
+        let not_ours = || std::io::Error::new(std::io::ErrorKind::InvalidData, "not our sidecar");
+        let body = len
+            .checked_sub(XDMF_FOOTER.len() as u64)
+            .ok_or_else(not_ours)?;
+        f.seek(SeekFrom::Start(body))?;
+        let mut tail = Vec::new();
+        f.read_to_end(&mut tail)?;
+        if tail != XDMF_FOOTER.as_bytes() {
+            return Err(not_ours());
+        }
         f.seek(SeekFrom::Start(body))?;
         let mut tail = self.xdmf_grid(frame);
         tail.push_str(XDMF_FOOTER);

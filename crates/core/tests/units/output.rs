@@ -73,3 +73,37 @@ fn outputs_past_a_million_stay_in_order() {
     assert_eq!(names, ["999999", "1000000"]);
     assert!(run.frames[0].1 < run.frames[1].1);
 }
+
+/// The sidecar is appended in place; one deleted or edited during a run is written afresh
+/// with every output, never patched blindly.
+#[test]
+fn a_lost_sidecar_is_written_again() {
+    let case = Case::from_text(CASE, "units", None, &[]).unwrap();
+    let path = scratch("sidecar");
+    let xdmf = path.with_extension("xdmf");
+    let AnySimulation::D2(mut sim) = case.build(Some(1)).unwrap() else {
+        panic!("a 2D case")
+    };
+    let mut file = OutputFile::create(&path, &case.text, &case.name, 2, Existing::Refuse).unwrap();
+    let grids = || {
+        std::fs::read_to_string(&xdmf)
+            .unwrap()
+            .matches("<Grid Name=\"0000")
+            .count()
+    };
+    for k in 1..=4 {
+        sim.step(f64::INFINITY).unwrap();
+        match k {
+            2 => std::fs::remove_file(&xdmf).unwrap(),
+            3 => std::fs::write(&xdmf, "edited by hand").unwrap(),
+            _ => {}
+        }
+        file.write(&sim, &sim.diagnostics()).unwrap();
+        assert_eq!(grids(), k, "after output {k}");
+    }
+    assert!(
+        std::fs::read_to_string(&xdmf)
+            .unwrap()
+            .ends_with("</Xdmf>\n")
+    );
+}
