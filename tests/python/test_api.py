@@ -428,3 +428,28 @@ def test_reading_a_file_a_run_is_writing_says_so(tmp_path):
         run.send_signal(signal.SIGINT)
         run.wait(timeout=60)
     assert len(sphale.read(path)) == 2  # the start and the interrupted state
+
+
+def test_resume_continues_a_run_bit_for_bit(tmp_path):
+    jump = dict(BOX, fluid=[{"min": [0.0, 0.0], "max": [1.0, 1.0], "region": [{"min": [0.0, 0.0], "max": [0.5, 1.0], "density": 1010.0}]}])
+    whole = sphale.Simulation(sphale.Case.from_dict(jump), threads=2)
+    whole.run()
+    part_path = tmp_path / "part.h5"
+    part = sphale.Simulation(sphale.Case.from_dict(jump, overrides={"time.end": 0.02}), threads=2)
+    part.write(part_path)
+    part.run(callback=lambda s: s.write(part_path))
+    del part
+    gc.collect()
+    resumed = sphale.Simulation.resume(part_path, threads=2, overrides={"time.end": 0.05})
+    assert resumed.time == pytest.approx(0.02) and resumed.steps > 0
+    resumed.run(callback=lambda s: s.write(part_path))
+    assert resumed.steps == whole.steps
+    for field in ("positions", "velocity", "density", "volume"):
+        assert np.array_equal(getattr(resumed, field), getattr(whole, field)), field
+    del resumed
+    gc.collect()
+    res = sphale.read(part_path)
+    assert len(res) == 6 and res.times[-1] == pytest.approx(0.05)
+    assert np.array_equal(res[-1]["rho"], whole.density)
+    with pytest.raises(OSError, match="No such file"):
+        sphale.Simulation.resume(tmp_path / "none.h5")

@@ -14,6 +14,25 @@ struct Cli {
     command: Command,
 }
 
+/// What `run` and `resume` share.
+#[derive(clap::Args, Debug)]
+struct Driving {
+    /// Override a case key, e.g. --set resolution.dx=0.005 or --set time.end=2 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+    /// Worker threads (default: all cores). Results are bit-identical for a given count,
+    /// across a resume too.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Also write the checkpoint every this many minutes of wall time between outputs
+    /// (outputs and interruptions always write one); `sphale resume` continues from it.
+    #[arg(long, value_name = "MINUTES")]
+    checkpoint_every: Option<f64>,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run a case and write its HDF5 output (with an XDMF sidecar for ParaView).
@@ -23,18 +42,18 @@ enum Command {
         /// Output folder (default: runs/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Override a case key, e.g. --set resolution.dx=0.005 (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-        /// Worker threads (default: all cores). Results are bit-identical for a given count.
-        #[arg(long)]
-        threads: Option<usize>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        driving: Driving,
         /// Replace a result already in the output folder (without it the run refuses).
         #[arg(long)]
         overwrite: bool,
+    },
+    /// Continue a run from the checkpoint in its file (its last output), appending to it.
+    Resume {
+        /// The run file (`<name>.h5` of `sphale run`).
+        run: PathBuf,
+        #[command(flatten)]
+        driving: Driving,
     },
     /// Validate a case without running it.
     Check {
@@ -69,11 +88,35 @@ fn dispatch(cli: Cli) -> ExitCode {
         Command::Run {
             case,
             out,
-            overrides,
-            threads,
-            quiet,
+            driving: d,
             overwrite,
-        } => run::run(&case, out, &overrides, threads, quiet, overwrite),
+        } => match valid_minutes(d.checkpoint_every) {
+            Ok(every) => run::run(
+                &case,
+                out,
+                &d.overrides,
+                d.threads,
+                d.quiet,
+                overwrite,
+                every,
+            ),
+            Err(code) => code,
+        },
+        Command::Resume { run, driving: d } => match valid_minutes(d.checkpoint_every) {
+            Ok(every) => run::resume(&run, &d.overrides, d.threads, d.quiet, every),
+            Err(code) => code,
+        },
         Command::Check { case, overrides } => run::check(&case, &overrides),
+    }
+}
+
+/// `--checkpoint-every` must be a positive, finite number of minutes.
+fn valid_minutes(minutes: Option<f64>) -> Result<Option<f64>, ExitCode> {
+    match minutes {
+        Some(m) if !(m > 0.0 && m.is_finite()) => {
+            eprintln!("error: --checkpoint-every {m}: give a positive number of minutes");
+            Err(ExitCode::from(2))
+        }
+        _ => Ok(minutes),
     }
 }

@@ -3,7 +3,7 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sphale_core::case::{AnySimulation, Case};
 use sphale_core::io::monitor::Monitor;
-use sphale_core::io::output::{Existing, OutputFile};
+use sphale_core::io::output::{Existing, OutputFile, RunFile};
 use sphale_core::time::simulation::Simulation;
 use sphale_core::with_simulation;
 use std::path::{Path, PathBuf};
@@ -53,6 +53,7 @@ pub fn run(
     threads: Option<usize>,
     quiet: bool,
     overwrite: bool,
+    checkpoint_every: Option<f64>,
 ) -> ExitCode {
     if threads == Some(0) {
         return fail(BAD_INPUT, &"--threads must be at least 1");
@@ -103,15 +104,42 @@ pub fn run(
             Ok(f) => f,
             Err(e) => return fail(OUTPUT_FAILED, &e),
         };
+    let options = Options {
+        quiet,
+        resumed: false,
+        checkpoint_every,
+    };
+    go(&case, &mut sim, &dir, &mut file, options)
+}
+
+/// How a run is driven.
+#[derive(Clone, Copy)]
+struct Options {
+    /// No progress bar.
+    quiet: bool,
+    /// It continues a recorded run: no start output, the monitor appends.
+    resumed: bool,
+    /// Minutes of wall time between checkpoints written between outputs.
+    checkpoint_every: Option<f64>,
+}
+
+/// Installs the interrupt handler, drives the run and names the output.
+fn go(
+    case: &Case,
+    sim: &mut AnySimulation,
+    dir: &Path,
+    file: &mut OutputFile,
+    options: Options,
+) -> ExitCode {
     let interrupted = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupted.clone();
         // A second handler cannot be installed in the same process; that only matters in tests.
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
-    let code = match &mut sim {
-        AnySimulation::D2(s) => drive(&case, s, &dir, &mut file, &interrupted, quiet),
-        AnySimulation::D3(s) => drive(&case, s, &dir, &mut file, &interrupted, quiet),
+    let code = match sim {
+        AnySimulation::D2(s) => drive(case, s, dir, file, &interrupted, options),
+        AnySimulation::D3(s) => drive(case, s, dir, file, &interrupted, options),
     };
     eprintln!(
         "output: {} (ParaView: {})",
@@ -119,6 +147,83 @@ pub fn run(
         file.xdmf_path().display()
     );
     code
+}
+
+/// `sphale resume RUN.h5`: continues the run recorded in the file from its checkpoint (the
+/// state of its last output), appending to the same file; `--set` may change the case (a
+/// later `time.end`, say). The continuation is bit-identical to the uninterrupted run at the
+/// same thread count.
+pub fn resume(
+    path: &Path,
+    overrides: &[String],
+    threads: Option<usize>,
+    quiet: bool,
+    checkpoint_every: Option<f64>,
+) -> ExitCode {
+    let index = match RunFile::open(path) {
+        Ok(f) => f,
+        Err(e) => return fail(OUTPUT_FAILED, &e),
+    };
+    let source = format!("{} (the case recorded in it)", path.display());
+    let case = match Case::from_text(
+        &index.case_toml,
+        &source,
+        Some(index.case_name.clone()),
+        overrides,
+    ) {
+        Ok(c) => c,
+        Err(e) => return fail(BAD_INPUT, &e),
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut sim = match case.build(threads.map(|t| t.clamp(1, cores))) {
+        Ok(s) => s,
+        Err(e) => return fail(BAD_INPUT, &e),
+    };
+    let restored = match &mut sim {
+        AnySimulation::D2(s) => restore(s, &index, &case),
+        AnySimulation::D3(s) => restore(s, &index, &case),
+    };
+    if let Err(e) = restored {
+        return fail(BAD_INPUT, &e);
+    }
+    drop(index);
+    let dir = path
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    let mut file = match OutputFile::create(
+        path,
+        &case.text,
+        &case.name,
+        case.spec.dimension,
+        Existing::Resume,
+    ) {
+        Ok(f) => f,
+        Err(e) => return fail(OUTPUT_FAILED, &e),
+    };
+    let options = Options {
+        quiet,
+        resumed: true,
+        checkpoint_every,
+    };
+    go(&case, &mut sim, &dir, &mut file, options)
+}
+
+fn restore<const D: usize>(
+    sim: &mut Simulation<D>,
+    index: &RunFile,
+    case: &Case,
+) -> Result<(), String> {
+    let checkpoint = index.checkpoint::<D>().map_err(|e| e.to_string())?;
+    if checkpoint.time >= case.spec.time.end {
+        return Err(format!(
+            "{}: the run already reached time.end = {} (t = {}); pass --set time.end=T to go further",
+            index.path().display(),
+            case.spec.time.end,
+            checkpoint.time
+        ));
+    }
+    sim.restore(checkpoint)
+        .map_err(|e| format!("{}: {e}", index.path().display()))
 }
 
 fn progress_bar(quiet: bool) -> ProgressBar {
@@ -140,8 +245,13 @@ fn drive<const D: usize>(
     dir: &Path,
     file: &mut OutputFile,
     interrupted: &AtomicBool,
-    quiet: bool,
+    options: Options,
 ) -> ExitCode {
+    let Options {
+        quiet,
+        resumed,
+        checkpoint_every,
+    } = options;
     let n = sim.particles.len();
     let end = case.spec.time.end;
     eprintln!(
@@ -152,12 +262,20 @@ fn drive<const D: usize>(
         sim.threads(),
     );
     let start = sim.diagnostics();
-    if let Err(e) = file.write(sim, &start) {
+    if resumed {
+        eprintln!("resumed at t = {:.6e} (step {})", sim.time, sim.step);
+    } else if let Err(e) = file.write(sim, &start) {
         return fail(OUTPUT_FAILED, &e);
     }
     let mut monitor = match &case.spec.monitor {
         Some(spec) => {
-            match Monitor::create(&dir.join(format!("{}.monitor.csv", case.name)), spec, sim) {
+            let csv = dir.join(format!("{}.monitor.csv", case.name));
+            let opened = if resumed {
+                Monitor::resume(&csv, spec, sim)
+            } else {
+                Monitor::create(&csv, spec, sim)
+            };
+            match opened {
                 Ok(m) => Some(m),
                 Err(e) => return fail(OUTPUT_FAILED, &e),
             }
@@ -165,11 +283,15 @@ fn drive<const D: usize>(
         None => None,
     };
     let mut monitor_error = None;
+    let mut checkpoint_error = None;
+    let mut last_checkpoint = Instant::now();
     let bar = progress_bar(quiet);
     let clock = Instant::now();
     let mut last_output = 0.0;
     let mut code = ExitCode::SUCCESS;
-    for t_out in case.output_times().skip(1) {
+    // The output times still ahead (all but t = 0 for a new run).
+    let now = sim.time;
+    for t_out in case.output_times().filter(|&t| t > now) {
         let result = sim.advance_to(t_out, |s, report| {
             let elapsed = clock.elapsed().as_secs_f64().max(1e-9);
             bar.set_position((s.time / end * 1e6) as u64);
@@ -186,9 +308,22 @@ fn drive<const D: usize>(
                 monitor_error = Some(e);
                 return false;
             }
+            // Between outputs, a safety copy every `--checkpoint-every` minutes of wall time.
+            if checkpoint_every.is_some_and(|m| last_checkpoint.elapsed().as_secs_f64() >= 60.0 * m)
+            {
+                if let Err(e) = file.write_checkpoint(s) {
+                    checkpoint_error = Some(e);
+                    return false;
+                }
+                last_checkpoint = Instant::now();
+            }
             !interrupted.load(Ordering::SeqCst)
         });
         if let Some(e) = monitor_error.take() {
+            bar.abandon();
+            return fail(OUTPUT_FAILED, &e);
+        }
+        if let Some(e) = checkpoint_error.take() {
             bar.abandon();
             return fail(OUTPUT_FAILED, &e);
         }
@@ -254,7 +389,7 @@ fn summary<const D: usize>(
         sim.evaluations(),
         sim.neighbour_searches(),
         wall,
-        end.step as f64 * n / wall.max(1e-9),
+        (end.step - start.step) as f64 * n / wall.max(1e-9),
         sim.pair_evaluations() as f64 / wall.max(1e-9),
         mass_drift,
         momentum_drift,

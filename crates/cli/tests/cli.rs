@@ -497,6 +497,43 @@ fn interrupted_run_keeps_a_valid_file() {
     }
 }
 
+/// Starts `sphale run CASE --out OUT --quiet EXTRA`, waits until its file exists and
+/// `delay_ms` more, sends `signal` and returns what it printed.
+fn run_and_signal(
+    case: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+    signal: &str,
+    delay_ms: u64,
+) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_sphale"))
+        .args([
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .args(extra)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let h5 = out.join("tiny.h5");
+    for _ in 0..200 {
+        if h5.exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(25));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+    let status = Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    child.wait_with_output().unwrap()
+}
+
 fn interrupt_with(signal: &str) {
     let dir = scratch(&format!("interrupt-{signal}"));
     let case = dir.join("case.toml");
@@ -507,32 +544,8 @@ fn interrupt_with(signal: &str) {
     )
     .unwrap();
     let out = dir.join("out");
-    let child = Command::new(env!("CARGO_BIN_EXE_sphale"))
-        .args([
-            "run",
-            case.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait until the first output exists, then interrupt.
+    let output = run_and_signal(&case, &out, &[], signal, 300);
     let h5 = out.join("tiny.h5");
-    for _ in 0..200 {
-        if h5.exists() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(25));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    let status = Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "SIG{signal}: {stderr}");
     assert!(stderr.contains("interrupted at t ="), "{stderr}");
@@ -803,4 +816,105 @@ fn threads_beyond_the_cores_are_capped() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{stderr}");
     assert!(stderr.contains("--threads 10000 is more than"), "{stderr}");
+}
+
+/// `sphale resume` continues a run from its file's checkpoint, appending to it: a run to
+/// t = 0.01 resumed to 0.02 gives the same file, output for output and bit for bit, as one run
+/// to 0.02, monitor series included; a run already at its end says how to go further.
+#[test]
+fn a_resumed_run_is_bit_identical_to_the_whole_run() {
+    let text = format!("{GOOD}[monitor]\nevery = 0.0025\npressure = [[0.25, 0.5]]\n");
+    let (whole, _, whole_out) = run_text("resume-whole", &text, &["--threads", "2"]);
+    assert!(whole.status.success());
+    let (first, _, out) = run_text(
+        "resume-part",
+        &text,
+        &["--threads", "2", "--set", "time.end=0.01"],
+    );
+    assert!(first.status.success());
+    let h5 = out.join("tiny.h5");
+    let (code, stderr) = sphale_code(&[
+        "resume",
+        h5.to_str().unwrap(),
+        "--set",
+        "time.end=0.02",
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stderr.contains("resumed at t = 1.0"), "{stderr}");
+    let (a, b) = (
+        hdf5::File::open(whole_out.join("tiny.h5")).unwrap(),
+        hdf5::File::open(&h5).unwrap(),
+    );
+    let names = a.group("output").unwrap().member_names().unwrap();
+    assert_eq!(names, b.group("output").unwrap().member_names().unwrap());
+    assert_eq!(names.len(), 3);
+    for name in &names {
+        for field in ["x", "v", "rho", "p", "omega"] {
+            let path = format!("output/{name}/{field}");
+            let (x, y) = (
+                read_f64(&a.group(".").unwrap(), &path),
+                read_f64(&b.group(".").unwrap(), &path),
+            );
+            assert!(x == y, "{path} differs");
+        }
+    }
+    for column in ["time", "mass", "energy", "momentum"] {
+        let path = format!("diagnostics/{column}");
+        assert!(
+            read_f64(&a.group(".").unwrap(), &path) == read_f64(&b.group(".").unwrap(), &path),
+            "{path}"
+        );
+    }
+    let csv = |dir: &PathBuf| std::fs::read_to_string(dir.join("tiny.monitor.csv")).unwrap();
+    assert_eq!(csv(&whole_out), csv(&out), "the monitor series");
+    drop(b);
+    let (code, stderr) = sphale_code(&["resume", h5.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("already reached time.end"), "{stderr}");
+}
+
+/// A run stopped between outputs (SIGTERM) resumes from that state and ends as the whole run
+/// does; periodic checkpoints (`--checkpoint-every`) change nothing in the numbers.
+#[test]
+fn a_run_stopped_between_outputs_resumes_bit_for_bit() {
+    let long = GOOD
+        .replace("end = 0.02", "end = 10.0")
+        .replace("output_interval = 0.01", "output_interval = 5.0");
+    let (whole, _, whole_out) = run_text("stop-whole", &long, &["--threads", "1"]);
+    assert!(whole.status.success());
+    let dir = scratch("stop-part");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, &long).unwrap();
+    let out = dir.join("out");
+    let extra = ["--threads", "1", "--checkpoint-every", "1e-9"];
+    let stopped = run_and_signal(&case, &out, &extra, "TERM", 200);
+    let h5 = out.join("tiny.h5");
+    let stderr = String::from_utf8_lossy(&stopped.stderr);
+    // With a checkpoint every step the run takes about 2 s here; the signal comes at 0.2 s.
+    assert_eq!(stopped.status.code(), Some(130), "{stderr}");
+    let (code, stderr) =
+        sphale_code(&["resume", h5.to_str().unwrap(), "--quiet", "--threads", "1"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let (a, b) = (
+        hdf5::File::open(whole_out.join("tiny.h5")).unwrap(),
+        hdf5::File::open(&h5).unwrap(),
+    );
+    let last = |f: &hdf5::File| {
+        let names = f.group("output").unwrap().member_names().unwrap();
+        f.group(&format!("output/{}", names.last().unwrap()))
+            .unwrap()
+    };
+    let (ga, gb) = (last(&a), last(&b));
+    let t = |g: &hdf5::Group| g.attr("time").unwrap().read_scalar::<f64>().unwrap();
+    assert_eq!(t(&ga), 10.0);
+    assert_eq!(t(&gb), 10.0);
+    for field in ["x", "v", "rho", "omega"] {
+        assert!(
+            read_f64(&ga, field) == read_f64(&gb, field),
+            "{field} differs"
+        );
+    }
 }

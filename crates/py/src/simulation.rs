@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sphale_core::case::{AnySimulation, Case, Schedule};
-use sphale_core::io::output::{Existing, OutputFile};
+use sphale_core::io::output::{Existing, OutputFile, RunFile};
 use sphale_core::time::simulation::Simulation;
 use sphale_core::{Vector, with_simulation};
 use std::path::PathBuf;
@@ -21,6 +21,8 @@ pub(crate) struct PySimulation {
     sim: AnySimulation,
     case: Case,
     writers: Vec<(PathBuf, OutputFile)>,
+    /// The run file this simulation was resumed from: writes to it continue that run.
+    resumed_from: Option<PathBuf>,
 }
 
 /// How long compute runs without the GIL before Ctrl-C is checked.
@@ -90,7 +92,42 @@ impl PySimulation {
             sim,
             case: case.inner.clone(),
             writers: Vec::new(),
+            resumed_from: None,
         })
+    }
+
+    /// Continues the run recorded in the file `path` (by `sphale run` or `write`) from its
+    /// checkpoint, the state of its last output; `overrides` change the recorded case like
+    /// `--set` (a later `time.end`). Writing to `path` then appends to that run; at the same
+    /// thread count the numbers are those of the uninterrupted run, bit for bit.
+    #[staticmethod]
+    #[pyo3(signature = (path, threads=None, overrides=None))]
+    fn resume(
+        py: Python<'_>,
+        path: PathBuf,
+        threads: Option<usize>,
+        overrides: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let overrides = crate::convert::overrides(overrides)?;
+        let index = RunFile::open(&path).map_err(io_error)?;
+        let source = format!("{} (the case recorded in it)", path.display());
+        let case = Case::from_text(
+            &index.case_toml,
+            &source,
+            Some(index.case_name.clone()),
+            &overrides,
+        )
+        .map_err(case_error)?;
+        let mut this = Self::new(py, &PyCase { inner: case }, threads)?;
+        let restored = match &mut this.sim {
+            AnySimulation::D2(s) => index.checkpoint::<2>().map(|c| s.restore(c)),
+            AnySimulation::D3(s) => index.checkpoint::<3>().map(|c| s.restore(c)),
+        };
+        restored
+            .map_err(io_error)?
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        this.resumed_from = Some(path);
+        Ok(this)
     }
 
     /// Advances `n` time steps (CFL-limited, not clipped to output times).
@@ -457,6 +494,8 @@ impl PySimulation {
                     self.case.spec.dimension,
                     if overwrite {
                         Existing::Overwrite
+                    } else if self.resumed_from.as_ref() == Some(&path) {
+                        Existing::Resume
                     } else {
                         Existing::Append
                     },

@@ -42,16 +42,45 @@ impl<const D: usize> Monitor<D> {
         spec: &MonitorSpec,
         sim: &Simulation<D>,
     ) -> Result<Self, MonitorError> {
+        Self::open(path, spec, sim, false)
+    }
+
+    /// Continues the series of a resumed run in `path`: rows are appended from the first
+    /// sample time after the simulation's (the times the uninterrupted run would have had).
+    pub fn resume(
+        path: &Path,
+        spec: &MonitorSpec,
+        sim: &Simulation<D>,
+    ) -> Result<Self, MonitorError> {
+        Self::open(path, spec, sim, true)
+    }
+
+    fn open(
+        path: &Path,
+        spec: &MonitorSpec,
+        sim: &Simulation<D>,
+        resume: bool,
+    ) -> Result<Self, MonitorError> {
         let err = |source| MonitorError {
             path: path.display().to_string(),
             source,
         };
-        let out = BufWriter::new(File::create(path).map_err(err)?);
+        let file = if resume {
+            File::options().append(true).open(path)
+        } else {
+            File::create(path)
+        };
+        let out = BufWriter::new(file.map_err(err)?);
+        // Sample times are accumulated from 0 as in the run being continued.
+        let mut next = 0.0;
+        while resume && next <= sim.time + 1e-9 * spec.every {
+            next += spec.every;
+        }
         let mut monitor = Self {
             out,
             path: path.to_path_buf(),
             every: spec.every,
-            next: sim.time,
+            next: if resume { next } else { sim.time },
             points: spec
                 .pressure
                 .iter()
@@ -66,8 +95,10 @@ impl<const D: usize> Monitor<D> {
             front: spec.front.map(|a| a.index()),
             heights: spec.height.clone(),
         };
-        monitor.header(sim).map_err(err)?;
-        monitor.sample(sim)?;
+        if !resume {
+            monitor.header(sim).map_err(err)?;
+            monitor.sample(sim)?;
+        }
         Ok(monitor)
     }
 

@@ -12,8 +12,11 @@
 //! The file is flushed after every output, so a run that stops early leaves every completed
 //! output readable.
 
+use crate::Vector;
 use crate::io::diagnostics::Diagnostics;
-use crate::time::simulation::Simulation;
+use crate::particles::neighbours::LastSearch;
+use crate::particles::{ParticleKind, Particles};
+use crate::time::simulation::{Checkpoint, Simulation};
 use hdf5::types::VarLenUnicode;
 use ndarray::{Array1, Array2};
 use std::path::{Path, PathBuf};
@@ -48,6 +51,9 @@ pub enum Existing {
     Overwrite,
     /// Add the new outputs after its own (it must hold the same case).
     Append,
+    /// Continue a run from its checkpoint: like `Append`, for the same case name and
+    /// dimension; the case text (a later end time, say) replaces the recorded one.
+    Resume,
 }
 
 /// Rows of the diagnostics datasets per HDF5 chunk (they grow by one row per output).
@@ -107,8 +113,8 @@ impl OutputFile {
                 ));
             }
             ensure_not_open_elsewhere(path)?;
-            if existing == Existing::Append {
-                return Self::append(path, case_text, dimension);
+            if matches!(existing, Existing::Append | Existing::Resume) {
+                return Self::append(path, case_text, case_name, dimension, existing);
             }
         }
         let err = |e: hdf5::Error| output_error(path, e);
@@ -152,9 +158,19 @@ impl OutputFile {
     }
 
     /// Reopens a run file to add outputs after its own; it must hold the same case.
-    fn append(path: &Path, case_text: &str, dimension: usize) -> Result<Self, OutputError> {
+    fn append(
+        path: &Path,
+        case_text: &str,
+        case_name: &str,
+        dimension: usize,
+        existing: Existing,
+    ) -> Result<Self, OutputError> {
         let index = RunFile::open(path)?;
-        if index.case_toml != case_text || index.dimension != dimension {
+        let same = match existing {
+            Existing::Resume => index.case_name == case_name,
+            _ => index.case_toml == case_text,
+        };
+        if !same || index.dimension != dimension {
             return Err(output_error(
                 path,
                 "holds a run of another case; choose another path, or pass overwrite=True to replace it",
@@ -169,6 +185,14 @@ impl OutputFile {
             .collect::<Result<_, OutputError>>()?;
         drop(index);
         let file = hdf5::File::open_rw(path).map_err(|e| output_error(path, e))?;
+        if existing == Existing::Resume {
+            let text = case_text
+                .parse::<VarLenUnicode>()
+                .map_err(|e| output_error(path, e))?;
+            file.attr("case_toml")
+                .and_then(|a| a.write_scalar(&text))
+                .map_err(|e| output_error(path, e))?;
+        }
         let out = Self {
             file,
             path: path.to_path_buf(),
@@ -266,6 +290,7 @@ impl OutputFile {
             .with_data(&kinds)
             .create("kind")?;
         self.append_diagnostics(d)?;
+        write_checkpoint(&self.file, &sim.checkpoint(), self.frames.len())?;
         self.frames.push((name.clone(), sim.time, n));
         self.file.flush()?;
         Ok((name, sim.time, n))
@@ -311,6 +336,18 @@ impl OutputFile {
             }
         }
         Ok(())
+    }
+
+    /// Replaces the checkpoint with the state of `sim` between outputs (a run's periodic
+    /// safety copy): resuming from it continues towards the next output as the run would have.
+    pub fn write_checkpoint<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+    ) -> Result<(), OutputError> {
+        let last = self.frames.len().saturating_sub(1);
+        write_checkpoint(&self.file, &sim.checkpoint(), last)
+            .and_then(|()| self.file.flush())
+            .map_err(|e| output_error(&self.path, e))
     }
 
     /// The XDMF description of one output.
@@ -401,6 +438,97 @@ impl OutputFile {
         f.sync_data()
     }
 }
+
+/// Writes `/checkpoint`: the state of output `output` as [`Simulation::restore`] takes it.
+/// Its datasets keep their size from output to output (the particle count is fixed) and are
+/// overwritten in place, so the file does not grow by a copy per output; the search positions
+/// (with ghosts, whose count varies) are a resizable dataset.
+fn write_checkpoint<const D: usize>(
+    file: &hdf5::File,
+    c: &Checkpoint<D>,
+    output: usize,
+) -> hdf5::Result<()> {
+    let g = if file.link_exists("checkpoint") {
+        file.group("checkpoint")?
+    } else {
+        file.create_group("checkpoint")?
+    };
+    let p = &c.particles;
+    let n = p.len();
+    let vectors = |v: &[Vector<D>]| Array2::from_shape_fn((v.len(), D), |(k, a)| v[k][a]);
+    let put2 = |name: &str, data: Array2<f64>| -> hdf5::Result<()> {
+        let rows = data.nrows();
+        let ds = if g.link_exists(name) {
+            g.dataset(name)?
+        } else {
+            g.new_dataset::<f64>()
+                .chunk((CHECKPOINT_CHUNK.min(rows.max(1)), D))
+                .shape((0.., D))
+                .create(name)?
+        };
+        ds.resize((rows, D))?;
+        ds.write(&data)
+    };
+    let put1 = |name: &str, data: Array1<f64>| -> hdf5::Result<()> {
+        if g.link_exists(name) {
+            g.dataset(name)?.write(&data)
+        } else {
+            g.new_dataset_builder()
+                .with_data(&data)
+                .create(name)
+                .map(|_| ())
+        }
+    };
+    put2("x", vectors(&p.x))?;
+    put2("v", vectors(&p.v))?;
+    put1("rho", Array1::from(p.rho.clone()))?;
+    put1("omega", Array1::from(p.omega.clone()))?;
+    if !p.y.is_empty() {
+        put1("y", Array1::from(p.y.clone()))?;
+    }
+    let ids = Array1::from(p.id.clone());
+    let kinds = Array1::from_iter(p.kind.iter().map(|&k| k as u8));
+    if g.link_exists("id") {
+        g.dataset("id")?.write(&ids)?;
+        g.dataset("kind")?.write(&kinds)?;
+    } else {
+        g.new_dataset_builder().with_data(&ids).create("id")?;
+        g.new_dataset_builder().with_data(&kinds).create("kind")?;
+    }
+    let search = c.search.as_ref();
+    put2("search_x", vectors(search.map_or(&[][..], |s| &s.x)))?;
+    let scalars = [
+        ("time", c.time),
+        ("dt_rho", c.dt_rho),
+        ("search_radius", search.map_or(0.0, |s| s.radius)),
+    ];
+    let counters = [
+        ("step", c.step),
+        ("output", output as u64),
+        ("particles", n as u64),
+        ("wall_bounces", c.counters[0]),
+        ("evaluations", c.counters[1]),
+        ("pair_evaluations", c.counters[2]),
+        ("search_fluid", search.map_or(0, |s| s.fluid as u64)),
+        ("searches", search.map_or(0, |s| s.searches)),
+    ];
+    for (name, value) in scalars {
+        match g.attr(name) {
+            Ok(a) => a.write_scalar(&value)?,
+            Err(_) => g.new_attr::<f64>().create(name)?.write_scalar(&value)?,
+        }
+    }
+    for (name, value) in counters {
+        match g.attr(name) {
+            Ok(a) => a.write_scalar(&value)?,
+            Err(_) => g.new_attr::<u64>().create(name)?.write_scalar(&value)?,
+        }
+    }
+    Ok(())
+}
+
+/// Rows per chunk of the checkpoint's vector datasets.
+const CHECKPOINT_CHUNK: usize = 4096;
 
 /// One output time read back from a run file.
 #[derive(Clone, Debug)]
@@ -504,11 +632,93 @@ impl RunFile {
         })
     }
 
+    fn read<T: hdf5::H5Type>(&self, g: &hdf5::Group, name: &str) -> Result<Vec<T>, OutputError> {
+        g.dataset(name)
+            .and_then(|d| d.read_raw::<T>())
+            .map_err(|e| self.error(e))
+    }
+
     fn error(&self, e: hdf5::Error) -> OutputError {
         OutputError {
             path: self.path.display().to_string(),
             message: e.to_string(),
         }
+    }
+
+    /// The checkpoint of the run's last output (see [`Simulation::restore`]), or an error
+    /// saying the file has none (files written before checkpoints existed).
+    pub fn checkpoint<const D: usize>(&self) -> Result<Checkpoint<D>, OutputError> {
+        if D != self.dimension {
+            return Err(output_error(
+                &self.path,
+                format!("holds a {}D run", self.dimension),
+            ));
+        }
+        let g = self.file.group("checkpoint").map_err(|_| {
+            output_error(
+                &self.path,
+                "holds no checkpoint (it was written by an older sphale); it cannot be resumed",
+            )
+        })?;
+        let e = |e: hdf5::Error| self.error(e);
+        let f64s = |n: &str| self.read::<f64>(&g, n);
+        let vectors = |n: &str| -> Result<Vec<Vector<D>>, OutputError> {
+            Ok(f64s(n)?
+                .chunks_exact(D)
+                .map(Vector::<D>::from_column_slice)
+                .collect())
+        };
+        let float = |n: &str| g.attr(n).and_then(|a| a.read_scalar::<f64>()).map_err(e);
+        let count = |n: &str| g.attr(n).and_then(|a| a.read_scalar::<u64>()).map_err(e);
+        let kinds = self.read::<u8>(&g, "kind")?;
+        let particles = Particles {
+            x: vectors("x")?,
+            v: vectors("v")?,
+            rho: f64s("rho")?,
+            omega: f64s("omega")?,
+            id: self.read::<u64>(&g, "id")?,
+            kind: kinds
+                .iter()
+                .map(|&k| {
+                    if k == 0 {
+                        ParticleKind::Fluid
+                    } else {
+                        ParticleKind::Wall
+                    }
+                })
+                .collect(),
+            y: if g.link_exists("y") {
+                f64s("y")?
+            } else {
+                Vec::new()
+            },
+        };
+        let search_x = vectors("search_x")?;
+        let search = (!search_x.is_empty()).then(|| -> Result<_, OutputError> {
+            Ok(LastSearch {
+                x: search_x,
+                radius: float("search_radius")?,
+                fluid: count("search_fluid")? as usize,
+                searches: count("searches")?,
+            })
+        });
+        Ok(Checkpoint {
+            particles,
+            time: float("time")?,
+            step: count("step")?,
+            dt_rho: float("dt_rho")?,
+            counters: [
+                count("wall_bounces")?,
+                count("evaluations")?,
+                count("pair_evaluations")?,
+            ],
+            search: search.transpose()?,
+        })
+    }
+
+    /// Path of the file.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 
     /// Number of particles in output `k`.
@@ -547,11 +757,7 @@ impl RunFile {
             .file
             .group(&format!("output/{name}"))
             .map_err(|e| self.error(e))?;
-        let f64s = |n: &str| {
-            g.dataset(n)
-                .and_then(|d| d.read_raw::<f64>())
-                .map_err(|e| self.error(e))
-        };
+        let f64s = |n: &str| self.read::<f64>(&g, n);
         Ok(Frame {
             time,
             step,
@@ -561,14 +767,8 @@ impl RunFile {
             p: f64s("p")?,
             omega: f64s("omega")?,
             m: f64s("m")?,
-            id: g
-                .dataset("id")
-                .and_then(|d| d.read_raw::<u64>())
-                .map_err(|e| self.error(e))?,
-            kind: g
-                .dataset("kind")
-                .and_then(|d| d.read_raw::<u8>())
-                .map_err(|e| self.error(e))?,
+            id: self.read::<u64>(&g, "id")?,
+            kind: self.read::<u8>(&g, "kind")?,
             y: g.link_exists("y").then(|| f64s("y")).transpose()?,
             alpha: g.link_exists("alpha").then(|| f64s("alpha")).transpose()?,
         })

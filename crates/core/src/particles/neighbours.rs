@@ -326,6 +326,19 @@ pub struct NeighbourList<const D: usize> {
     searches: u64,
 }
 
+/// The inputs of the last cell search, from which it can be redone exactly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LastSearch<const D: usize> {
+    /// Positions searched (mirror-wall ghosts included).
+    pub x: Vec<Vector<D>>,
+    /// The search radius (the candidates reach (1 + SKIN) times it).
+    pub radius: f64,
+    /// Particles below this index were fluid.
+    pub fluid: usize,
+    /// Searches made up to and including it.
+    pub searches: u64,
+}
+
 /// A value per fluid–fluid pair, stored with the chunk of its lower-index particle in the
 /// order of that particle's row, so that it is filled in parallel by chunk.
 #[derive(Debug, Default)]
@@ -554,6 +567,26 @@ impl<const D: usize> NeighbourList<D> {
             let owner = if lower { c } else { j / CHUNK };
             f(nb, slots.chunks[owner][slot as usize], lower);
         }
+    }
+
+    /// What the candidate lists were made from (None before the first search or after
+    /// [`NeighbourList::forget_candidates`]): the search is deterministic, so redoing it from
+    /// this ([`NeighbourList::restore_search`]) gives the same candidates, row order and cell
+    /// order, which a restarted run needs to continue bit for bit.
+    pub fn last_search(&self) -> Option<LastSearch<D>> {
+        let c = &self.candidates;
+        (!c.x.is_empty()).then(|| LastSearch {
+            x: c.x.clone(),
+            radius: c.radius,
+            fluid: c.fluid,
+            searches: self.searches,
+        })
+    }
+
+    /// Redoes the cell search recorded in `last` (see [`NeighbourList::last_search`]).
+    pub fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>) {
+        self.search(&last.x, domain, last.radius, last.fluid);
+        self.searches = last.searches;
     }
 
     /// Makes the next [`NeighbourList::build`] search afresh, as if no candidates were kept

@@ -6,6 +6,7 @@ use crate::flux::NumericalFlux;
 use crate::io::diagnostics::{Diagnostics, Shape, deterministic_sum};
 use crate::operators::renormalisation::PairGradient;
 use crate::particles::Particles;
+use crate::particles::neighbours::LastSearch;
 use crate::physics::mixture::Material;
 use crate::scheme::{FluidScheme, StageInfo, Workspace};
 use crate::time::integrators::{Integrator, Rates, State};
@@ -28,6 +29,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     ) -> (StageInfo, f64);
     /// Scratch space of the last evaluation (neighbours, fields).
     fn workspace(&self) -> &Workspace<D>;
+    /// Redoes a recorded neighbour search (restart; NeighbourList::restore_search).
+    fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>);
     /// Whether the particles carry a mass fraction (two fluids).
     fn mixture(&self) -> bool;
     /// Pressure p(ρ, Y) (Y ignored by a single fluid).
@@ -89,6 +92,9 @@ where
     }
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
+    }
+    fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>) {
+        self.workspace.neighbours.restore_search(last, domain);
     }
     fn mixture(&self) -> bool {
         E::MIXTURE
@@ -166,6 +172,26 @@ pub struct StepReport {
 
 /// Every how many steps particles are re-sorted by cell for memory locality.
 const REORDER_INTERVAL: u64 = 16;
+
+/// Everything a step depends on beyond the case: restored into a simulation built from the
+/// same case ([`Simulation::restore`]), it continues bit for bit as the one it was taken from
+/// (at the same thread count). The conserved state is rebuilt from the particles at every step,
+/// so the particles (in memory order, which fixes the order of every sum) carry all of it.
+#[derive(Clone, Debug)]
+pub struct Checkpoint<const D: usize> {
+    /// The particles in memory order (not id order).
+    pub particles: Particles<D>,
+    /// Simulated time.
+    pub time: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// The positivity limit of the last step, which bounds the next Δt.
+    pub dt_rho: f64,
+    /// Counters: wall bounces, evaluations, pair evaluations.
+    pub counters: [u64; 3],
+    /// The neighbour search the candidate lists came from.
+    pub search: Option<LastSearch<D>>,
+}
 
 /// A simulation in dimension `D`.
 pub struct Simulation<const D: usize> {
@@ -323,6 +349,53 @@ impl<const D: usize> Simulation<D> {
             }
         }
         Ok(true)
+    }
+
+    /// The state to continue from later ([`Checkpoint`]).
+    pub fn checkpoint(&self) -> Checkpoint<D> {
+        Checkpoint {
+            particles: self.particles.clone(),
+            time: self.time,
+            step: self.step,
+            dt_rho: self.dt_rho,
+            counters: [self.wall_bounces, self.evaluations, self.pair_evaluations],
+            search: self.engine.workspace().neighbours.last_search(),
+        }
+    }
+
+    /// Continues from `checkpoint`, taken from a simulation of the same case: fails, changing
+    /// nothing, if its particles are not this case's (count, kinds and ids).
+    pub fn restore(&mut self, checkpoint: Checkpoint<D>) -> Result<(), String> {
+        let (mine, theirs) = (&self.particles, &checkpoint.particles);
+        let mut ids = (mine.id.clone(), theirs.id.clone());
+        ids.0.sort_unstable();
+        ids.1.sort_unstable();
+        if mine.len() != theirs.len()
+            || mine.fluid_count() != theirs.fluid_count()
+            || ids.0 != ids.1
+        {
+            return Err(format!(
+                "the checkpoint holds {} particles ({} fluid), this case {} ({} fluid), or other ids: it is not from this case",
+                theirs.len(),
+                theirs.fluid_count(),
+                mine.len(),
+                mine.fluid_count()
+            ));
+        }
+        self.particles = checkpoint.particles;
+        (self.time, self.step, self.dt_rho) = (checkpoint.time, checkpoint.step, checkpoint.dt_rho);
+        [self.wall_bounces, self.evaluations, self.pair_evaluations] = checkpoint.counters;
+        self.last = None;
+        if let Some(search) = &checkpoint.search {
+            let pool = self.pool.take();
+            let (engine, domain) = (&mut self.engine, &self.domain);
+            match &pool {
+                Some(p) => p.install(|| engine.restore_search(search, domain)),
+                None => engine.restore_search(search, domain),
+            }
+            self.pool = pool;
+        }
+        Ok(())
     }
 
     fn step_inner(&mut self, t_max: f64) -> Result<StepReport, Instability> {

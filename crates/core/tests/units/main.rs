@@ -20,6 +20,7 @@ mod output;
 mod profiles;
 mod renormalisation;
 mod sensors;
+mod simulation;
 mod step_size;
 mod wall_lattice;
 mod walls;

@@ -50,6 +50,11 @@ class Simulation:
     """A running simulation; field arrays are float64 copies in ascending particle id."""
 
     def __init__(self, case: Case, threads: Optional[int] = None) -> None: ...
+    @staticmethod
+    def resume(path: _Path, threads: Optional[int] = None, overrides: Optional[dict[str, Any]] = None) -> "Simulation":
+        """Continues the run recorded in ``path`` from its checkpoint (its last output); writing
+        to ``path`` then appends to it. Bit-identical to the uninterrupted run at the same thread
+        count. ``overrides`` change the recorded case like ``--set`` (a later ``time.end``)."""
     def step(self, n: int = 1) -> None:
         """Advances ``n`` CFL-limited steps; Ctrl-C raises KeyboardInterrupt between steps."""
     def run(
