@@ -3,6 +3,7 @@ use sphale_core::time::simulation::Simulation;
 
 const TANK: &str = include_str!("../../../../cases/dam_break_tank.toml");
 const MIRROR: &str = include_str!("../../../../cases/hydrostatic_tank.toml");
+const TWO_FLUIDS: &str = include_str!("../../../../cases/rayleigh_taylor.toml");
 
 fn build(text: &str, overrides: &[&str]) -> Simulation<2> {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
@@ -21,13 +22,14 @@ fn steps(sim: &mut Simulation<2>, n: usize) {
 
 /// A run restored from a checkpoint continues bit for bit as the uninterrupted one: every
 /// flux and integrator, dummy walls with shifting and gravity (the tank impact) and mirror
-/// walls (the hydrostatic tank), across particle reorderings (every 16 steps) and neighbour
+/// walls (the hydrostatic tank), two fluids (Rayleigh–Taylor), across particle reorderings (every 16 steps) and neighbour
 /// searches, with the checkpoint taken between them.
 #[test]
 fn a_restored_run_continues_bit_for_bit() {
     let tank = ["resolution.dx=0.03"];
     let mirror = ["resolution.dx=0.05"];
-    let runs: [(&str, &[&str], &[&str]); 5] = [
+    let two = ["resolution.dx=0.05"];
+    let runs: [(&str, &[&str], &[&str]); 6] = [
         (TANK, &tank, &["time.integrator=\"euler\""]),
         (TANK, &tank, &["time.integrator=\"ssp_rk2\""]),
         (
@@ -41,6 +43,7 @@ fn a_restored_run_continues_bit_for_bit() {
             &["scheme.flux=\"hllc\"", "time.integrator=\"ssp_rk3\""],
         ),
         (MIRROR, &mirror, &[]),
+        (TWO_FLUIDS, &two, &[]),
     ];
     for (text, resolution, scheme) in runs {
         let keys: Vec<&str> = resolution.iter().chain(scheme).copied().collect();
