@@ -55,19 +55,10 @@ pub fn run(
     overwrite: bool,
     checkpoint_every: Option<f64>,
 ) -> ExitCode {
-    if threads == Some(0) {
-        return fail(BAD_INPUT, &"--threads must be at least 1");
-    }
-    // More threads than cores only adds waiting (10 000 threads made a 0.03 s run last 30 s).
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = threads.map(|t| {
-        if t > cores {
-            eprintln!(
-                "note: --threads {t} is more than this machine's {cores} cores; using {cores}"
-            );
-        }
-        t.min(cores)
-    });
+    let threads = match worker_threads(threads) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
     let case = match Case::from_file(path, overrides) {
         Ok(c) => c,
         Err(e) => return fail(BAD_INPUT, &e),
@@ -99,17 +90,29 @@ pub fn run(
     } else {
         Existing::Refuse
     };
-    let mut file =
-        match OutputFile::create(&h5, &case.text, &case.name, case.spec.dimension, existing) {
-            Ok(f) => f,
-            Err(e) => return fail(OUTPUT_FAILED, &e),
-        };
     let options = Options {
         quiet,
         resumed: false,
         checkpoint_every,
     };
-    go(&case, &mut sim, &dir, &mut file, options)
+    go(&case, &mut sim, &dir, &h5, existing, options)
+}
+
+/// `--threads`: at least 1, and capped at the cores with a note (more only adds waiting:
+/// 10 000 threads made a 0.03 s run last 30 s).
+fn worker_threads(threads: Option<usize>) -> Result<Option<usize>, ExitCode> {
+    if threads == Some(0) {
+        return Err(fail(BAD_INPUT, &"--threads must be at least 1"));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    Ok(threads.map(|t| {
+        if t > cores {
+            eprintln!(
+                "note: --threads {t} is more than this machine's {cores} cores; using {cores}"
+            );
+        }
+        t.min(cores)
+    }))
 }
 
 /// How a run is driven.
@@ -123,14 +126,21 @@ struct Options {
     checkpoint_every: Option<f64>,
 }
 
-/// Installs the interrupt handler, drives the run and names the output.
+/// Opens the run file `h5`, installs the interrupt handler, drives the run and names the
+/// output.
 fn go(
     case: &Case,
     sim: &mut AnySimulation,
     dir: &Path,
-    file: &mut OutputFile,
+    h5: &Path,
+    existing: Existing,
     options: Options,
 ) -> ExitCode {
+    let file =
+        &mut match OutputFile::create(h5, &case.text, &case.name, case.spec.dimension, existing) {
+            Ok(f) => f,
+            Err(e) => return fail(OUTPUT_FAILED, &e),
+        };
     let interrupted = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupted.clone();
@@ -164,18 +174,15 @@ pub fn resume(
         Ok(f) => f,
         Err(e) => return fail(OUTPUT_FAILED, &e),
     };
-    let source = format!("{} (the case recorded in it)", path.display());
-    let case = match Case::from_text(
-        &index.case_toml,
-        &source,
-        Some(index.case_name.clone()),
-        overrides,
-    ) {
+    let threads = match worker_threads(threads) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let case = match index.recorded_case(overrides) {
         Ok(c) => c,
         Err(e) => return fail(BAD_INPUT, &e),
     };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut sim = match case.build(threads.map(|t| t.clamp(1, cores))) {
+    let mut sim = match case.build(threads) {
         Ok(s) => s,
         Err(e) => return fail(BAD_INPUT, &e),
     };
@@ -190,22 +197,12 @@ pub fn resume(
     let dir = path
         .parent()
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    let mut file = match OutputFile::create(
-        path,
-        &case.text,
-        &case.name,
-        case.spec.dimension,
-        Existing::Resume,
-    ) {
-        Ok(f) => f,
-        Err(e) => return fail(OUTPUT_FAILED, &e),
-    };
     let options = Options {
         quiet,
         resumed: true,
         checkpoint_every,
     };
-    go(&case, &mut sim, &dir, &mut file, options)
+    go(&case, &mut sim, &dir, path, Existing::Resume, options)
 }
 
 fn restore<const D: usize>(

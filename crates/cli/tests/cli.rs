@@ -656,11 +656,11 @@ fn a_file_open_elsewhere_is_not_touched() {
 fn names_that_are_not_plain_file_names_are_refused() {
     let outside = std::env::temp_dir().join(format!("sphale-outside-{}", std::process::id()));
     for name in [
-        "../escaped".to_string(),
         outside.display().to_string(),
         String::new(),
         ".hidden".to_string(),
         "a b".to_string(),
+        "../escaped".to_string(), // last: its folder is checked below
     ] {
         assert_refused(
             "bad-name",
@@ -670,7 +670,12 @@ fn names_that_are_not_plain_file_names_are_refused() {
         );
     }
     assert!(!outside.with_extension("h5").exists());
-    assert!(!scratch("bad-name").join("escaped.h5").exists());
+    // `--out DIR/out` with name "../escaped" would have written DIR/escaped.h5 (scratch() is
+    // not called again here: it would empty DIR).
+    let last_dir =
+        std::env::temp_dir().join(format!("sphale-cli-test-{}-bad-name", std::process::id()));
+    assert!(last_dir.join("case.toml").exists());
+    assert!(!last_dir.join("escaped.h5").exists() && !last_dir.join("out").exists());
 }
 
 /// Output schedules are generated as they are reached, and absurd ones are refused.

@@ -110,14 +110,7 @@ impl PySimulation {
     ) -> PyResult<Self> {
         let overrides = crate::convert::overrides(overrides)?;
         let index = RunFile::open(&path).map_err(io_error)?;
-        let source = format!("{} (the case recorded in it)", path.display());
-        let case = Case::from_text(
-            &index.case_toml,
-            &source,
-            Some(index.case_name.clone()),
-            &overrides,
-        )
-        .map_err(case_error)?;
+        let case = index.recorded_case(&overrides).map_err(case_error)?;
         let mut this = Self::new(py, &PyCase { inner: case }, threads)?;
         let restored = match &mut this.sim {
             AnySimulation::D2(s) => index.checkpoint::<2>().map(|c| s.restore(c)),

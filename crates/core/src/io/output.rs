@@ -13,6 +13,7 @@
 //! output readable.
 
 use crate::Vector;
+use crate::case::{Case, CaseError};
 use crate::io::diagnostics::Diagnostics;
 use crate::particles::neighbours::LastSearch;
 use crate::particles::{ParticleKind, Particles};
@@ -719,6 +720,18 @@ impl RunFile {
     /// Path of the file.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The case the run was made from, with `overrides` applied like `--set` (a later
+    /// `time.end` to resume it further); errors name this file.
+    pub fn recorded_case(&self, overrides: &[String]) -> Result<Case, CaseError> {
+        let source = format!("{} (the case recorded in it)", self.path.display());
+        Case::from_text(
+            &self.case_toml,
+            &source,
+            Some(self.case_name.clone()),
+            overrides,
+        )
     }
 
     /// Number of particles in output `k`.
