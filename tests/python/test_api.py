@@ -453,3 +453,49 @@ def test_resume_continues_a_run_bit_for_bit(tmp_path):
     assert np.array_equal(res[-1]["rho"], whole.density)
     with pytest.raises(OSError, match="No such file"):
         sphale.Simulation.resume(tmp_path / "none.h5")
+
+
+def test_a_simulation_busy_in_another_thread_says_so():
+    """Calls from a second thread while a run holds the simulation (GIL released) raise a
+    RuntimeError that says why, instead of pyo3's "Already mutably borrowed"; the run itself
+    goes on undisturbed and the simulation is usable once it returns."""
+    case = sphale.Case.from_toml(SHOCK_TUBE, overrides={**COARSE, "time.end": 100.0})
+    sim = sphale.Simulation(case, threads=1)
+    stop = threading.Event()
+    outcome = {}
+
+    def run():
+        try:
+            outcome["reached"] = sim.run(until=100.0, every=0.05, callback=lambda s: not stop.is_set())
+        except BaseException as e:  # noqa: BLE001 - recorded and asserted below
+            outcome["error"] = e
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    busy = []
+    try:
+        for _ in range(2000):
+            for call in (lambda: sim.step(), lambda: sim.time, lambda: sim.density, lambda: sim.run(until=200.0)):
+                try:
+                    call()
+                except RuntimeError as e:
+                    busy.append(str(e))
+            if len(busy) >= 4:
+                break
+            threading.Event().wait(0.005)
+    finally:
+        stop.set()
+        worker.join()
+    assert busy, "no call found the simulation busy"
+    assert all("busy in a call from another thread" in m for m in busy), busy
+    assert "error" not in outcome, outcome
+    assert outcome["reached"] is False
+    t = sim.time
+    sim.step(1)
+    assert sim.time > t
+
+
+def test_internal_errors_derive_from_exception():
+    # A panic becomes sphale.InternalError, which `except Exception` catches (pyo3's own
+    # PanicException derives from BaseException).
+    assert issubclass(sphale.InternalError, RuntimeError)

@@ -1,5 +1,21 @@
 //! `sphale`: run and check SPH-ALE case files.
 
+/// `println!` and `eprintln!` that ignore a closed stream: with `sphale run … 2>&1 | head`
+/// nobody reads the messages once `head` exits, and the run must go on to a complete file
+/// instead of panicking at its next line of progress.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -76,7 +92,7 @@ fn main() -> ExitCode {
     // backtrace note, and exit with a code of its own (outputs already written are complete,
     // as each is flushed).
     std::panic::set_hook(Box::new(|info| {
-        eprintln!(
+        note!(
             "error: internal error in sphale ({info}); please report it with the case file and the command"
         );
     }));
@@ -114,7 +130,7 @@ fn dispatch(cli: Cli) -> ExitCode {
 fn valid_minutes(minutes: Option<f64>) -> Result<Option<f64>, ExitCode> {
     match minutes {
         Some(m) if !(m > 0.0 && m.is_finite()) => {
-            eprintln!("error: --checkpoint-every {m}: give a positive number of minutes");
+            note!("error: --checkpoint-every {m}: give a positive number of minutes");
             Err(ExitCode::from(2))
         }
         _ => Ok(minutes),

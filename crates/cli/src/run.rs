@@ -26,7 +26,7 @@ pub fn check(path: &Path, overrides: &[String]) -> ExitCode {
     match case.build(Some(1)) {
         Ok(sim) => {
             let n = with_simulation!(&sim, s => s.particles.len());
-            println!(
+            say!(
                 "{}: ok — case `{}`, {}D, {n} particles, {} outputs to t = {}",
                 path.display(),
                 case.name,
@@ -41,7 +41,7 @@ pub fn check(path: &Path, overrides: &[String]) -> ExitCode {
 }
 
 fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
+    note!("error: {e}");
     ExitCode::from(code)
 }
 
@@ -107,7 +107,7 @@ fn worker_threads(threads: Option<usize>) -> Result<Option<usize>, ExitCode> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     Ok(threads.map(|t| {
         if t > cores {
-            eprintln!(
+            note!(
                 "note: --threads {t} is more than this machine's {cores} cores; using {cores}"
             );
         }
@@ -151,7 +151,7 @@ fn go(
         AnySimulation::D2(s) => drive(case, s, dir, file, &interrupted, options),
         AnySimulation::D3(s) => drive(case, s, dir, file, &interrupted, options),
     };
-    eprintln!(
+    note!(
         "output: {} (ParaView: {})",
         file.path().display(),
         file.xdmf_path().display()
@@ -251,7 +251,7 @@ fn drive<const D: usize>(
     } = options;
     let n = sim.particles.len();
     let end = case.spec.time.end;
-    eprintln!(
+    note!(
         "sphale {}: case `{}` — {D}D, {n} particles, transport {}, {} threads, t_end = {end}",
         sphale_core::VERSION,
         case.name,
@@ -260,7 +260,7 @@ fn drive<const D: usize>(
     );
     let start = sim.diagnostics();
     if resumed {
-        eprintln!("resumed at t = {:.6e} (step {})", sim.time, sim.step);
+        note!("resumed at t = {:.6e} (step {})", sim.time, sim.step);
     } else if let Err(e) = file.write(sim, &start) {
         return fail(OUTPUT_FAILED, &e);
     }
@@ -334,7 +334,7 @@ fn drive<const D: usize>(
                 last_output = sim.time;
                 if !reached {
                     bar.abandon();
-                    eprintln!(
+                    note!(
                         "interrupted at t = {:.6e} (step {}); the state there was written as the last output",
                         sim.time, sim.step
                     );
@@ -344,8 +344,8 @@ fn drive<const D: usize>(
             }
             Err(instability) => {
                 bar.abandon();
-                eprintln!("error: {instability}");
-                eprintln!(
+                note!("error: {instability}");
+                note!(
                     "the output file keeps every output up to the last one, at t = {last_output:.6e}"
                 );
                 code = ExitCode::from(UNSTABLE);
@@ -356,7 +356,7 @@ fn drive<const D: usize>(
     bar.finish_and_clear();
     summary(sim, &start, clock.elapsed().as_secs_f64());
     if let Some(m) = &monitor {
-        eprintln!("monitor: {}", m.path().display());
+        note!("monitor: {}", m.path().display());
     }
     code
 }
@@ -379,7 +379,7 @@ fn summary<const D: usize>(
         .fold(0.0, f64::max)
         .max(1e-300);
     let momentum_drift = (end.momentum - start.momentum).norm() / (start.mass * speed);
-    eprintln!(
+    note!(
         "done: t = {:.6e} in {} steps ({} evaluations, {} neighbour searches), wall {:.2} s, {:.3e} particle-steps/s, {:.3e} pair interactions/s\n      mass drift {:.2e} (relative), momentum drift {:.2e} (relative to M·|v|max), energy {:.6e} → {:.6e}, ρ ∈ [{:.6}, {:.6}], wall bounces {}",
         end.time,
         end.step,

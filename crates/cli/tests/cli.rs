@@ -923,3 +923,31 @@ fn a_run_stopped_between_outputs_resumes_bit_for_bit() {
         );
     }
 }
+
+/// Output piped into a reader that has gone (`sphale check … | head -0`, `sphale run … 2>&1 |
+/// head -1`): a closed stream is nobody listening, not an internal error; the run goes on to
+/// its complete file. (Before: println! panicked and the program exited with 70.)
+#[test]
+fn a_closed_pipe_is_not_an_error() {
+    use std::process::Stdio;
+    let dir = scratch("closed-pipe");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, GOOD).unwrap();
+    let out = dir.join("out");
+    let closed = |args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sphale"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        drop(child.stderr.take());
+        child.wait().unwrap().code()
+    };
+    assert_eq!(closed(&["check", case.to_str().unwrap()]), Some(0));
+    let code = closed(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0));
+    let file = hdf5::File::open(out.join("tiny.h5")).unwrap();
+    assert_eq!(file.group("output").unwrap().member_names().unwrap().len(), 3);
+}

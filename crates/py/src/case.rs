@@ -1,7 +1,7 @@
 //! `sphale.Case`: a validated case from a TOML file or a dict, with optional particle arrays.
 
 use crate::convert::{float_array, overrides, to_toml};
-use crate::{CaseError, case_error};
+use crate::{CaseError, case_error, guard};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sphale_core::case::{Case, ParticleInput};
@@ -21,9 +21,11 @@ impl PyCase {
     #[pyo3(signature = (path, overrides=None))]
     fn from_toml(path: PathBuf, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let o = self::overrides(overrides)?;
-        Case::from_file(&path, &o)
-            .map(|inner| Self { inner })
-            .map_err(case_error)
+        guard(|| {
+            Case::from_file(&path, &o)
+                .map(|inner| Self { inner })
+                .map_err(case_error)
+        })
     }
 
     /// Builds a case from a dict with the layout of a TOML case file.
@@ -41,9 +43,11 @@ impl PyCase {
             _ => unreachable!("a dict converts to a table"),
         };
         let o = self::overrides(overrides)?;
-        Case::from_text(&text, "<dict>", name, &o)
-            .map(|inner| Self { inner })
-            .map_err(case_error)
+        guard(|| {
+            Case::from_text(&text, "<dict>", name, &o)
+                .map(|inner| Self { inner })
+                .map_err(case_error)
+        })
     }
 
     /// The resolved case as TOML text (what output files store).
@@ -98,11 +102,13 @@ impl PyCase {
             pressure: field(pressure, "pressure", 1)?,
             volume: field(volume, "volume", 1)?,
         };
-        self.inner
-            .clone()
-            .with_particles(input)
-            .map(|inner| Self { inner })
-            .map_err(case_error)
+        guard(|| {
+            self.inner
+                .clone()
+                .with_particles(input)
+                .map(|inner| Self { inner })
+                .map_err(case_error)
+        })
     }
 
     /// Case name.

@@ -29,6 +29,30 @@ create_exception!(
     "The run went unstable; the simulation was rolled back to the last good step."
 );
 
+create_exception!(
+    sphale,
+    InternalError,
+    PyRuntimeError,
+    "An internal error of sphale (a bug): the message says where; please report it with the case."
+);
+
+/// Runs `f`, turning a panic into [`InternalError`]: pyo3 would raise its `PanicException`,
+/// which derives from `BaseException` and so escapes `except Exception`.
+pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        Err(InternalError::new_err(format!(
+            "internal error in sphale {}: {what}. This is a bug; please report it with the \
+             case (Case.to_toml())",
+            sphale_core::VERSION
+        )))
+    })
+}
+
 pub(crate) fn case_error(e: sphale_core::case::CaseError) -> PyErr {
     CaseError::new_err(e.to_string())
 }
@@ -47,6 +71,7 @@ fn _sphale(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reference::exact_riemann, m)?)?;
     m.add("CaseError", m.py().get_type::<CaseError>())?;
     m.add("InstabilityError", m.py().get_type::<InstabilityError>())?;
+    m.add("InternalError", m.py().get_type::<InternalError>())?;
     m.add("__version__", sphale_core::VERSION)?;
     Ok(())
 }

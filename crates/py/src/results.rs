@@ -1,7 +1,7 @@
 //! `sphale.Results` and `sphale.read`: a run file read back as numpy arrays.
 
 use crate::case::PyCase;
-use crate::{case_error, io_error};
+use crate::{case_error, guard, io_error};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyIndexError;
 use pyo3::prelude::*;
@@ -64,7 +64,7 @@ impl PyResults {
                 "output {k} out of range for {n} outputs"
             )));
         }
-        let f = self.file.frame(index as usize).map_err(io_error)?;
+        let f = guard(|| self.file.frame(index as usize).map_err(io_error))?;
         let d = self.file.dimension;
         let count = f.rho.len();
         let out = PyDict::new(py);
@@ -88,7 +88,7 @@ impl PyResults {
     /// The diagnostics table as a dict of numpy arrays (momentum is (n, d)).
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);
-        for (name, values, cols) in self.file.diagnostics().map_err(io_error)? {
+        for (name, values, cols) in guard(|| self.file.diagnostics().map_err(io_error))? {
             let rows = values.len() / cols.max(1);
             let arr = PyArray1::from_vec(py, values);
             if cols > 1 {
@@ -112,7 +112,9 @@ impl PyResults {
 /// Opens a run file written by `sphale run` or `Simulation.write`.
 #[pyfunction]
 pub(crate) fn read(path: PathBuf) -> PyResult<PyResults> {
-    RunFile::open(&path)
-        .map(|file| PyResults { file })
-        .map_err(io_error)
+    guard(|| {
+        RunFile::open(&path)
+            .map(|file| PyResults { file })
+            .map_err(io_error)
+    })
 }

@@ -3,9 +3,9 @@
 
 use crate::case::PyCase;
 use crate::convert::{float_array, point_array};
-use crate::{InstabilityError, case_error, io_error};
+use crate::{InstabilityError, InternalError, case_error, guard, io_error};
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sphale_core::case::{AnySimulation, Case, Schedule};
@@ -13,11 +13,20 @@ use sphale_core::io::output::{Existing, OutputFile, RunFile};
 use sphale_core::time::simulation::Simulation;
 use sphale_core::{Vector, with_simulation};
 use std::path::PathBuf;
+use std::sync::{Mutex, TryLockError};
 use std::time::{Duration, Instant};
 
 /// A running simulation of a case.
-#[pyclass(name = "Simulation", module = "sphale")]
+///
+/// Its state sits behind a lock rather than pyo3's borrow flag: a call from a second Python
+/// thread while one runs (with the GIL released) is refused with a message saying so, and a
+/// panic inside a call poisons the lock, so that a half-stepped state is never used again.
+#[pyclass(name = "Simulation", module = "sphale", frozen)]
 pub(crate) struct PySimulation {
+    state: Mutex<State>,
+}
+
+struct State {
     sim: AnySimulation,
     case: Case,
     writers: Vec<(PathBuf, OutputFile)>,
@@ -44,6 +53,32 @@ fn vectors<'py, const D: usize>(
 }
 
 impl PySimulation {
+    /// Runs `f` on the state, refused while another call holds it. The lock is taken inside
+    /// [`guard`], so a panic in `f` drops it while unwinding and poisons it.
+    fn with<R>(&self, f: impl FnOnce(&mut State) -> PyResult<R>) -> PyResult<R> {
+        guard(|| {
+            let mut state = match self.state.try_lock() {
+                Ok(state) => state,
+                Err(TryLockError::WouldBlock) => {
+                    return Err(PyRuntimeError::new_err(
+                        "this Simulation is busy in a call from another thread (a run or a \
+                         step); wait for that call to return, or give each thread its own \
+                         Simulation",
+                    ));
+                }
+                Err(TryLockError::Poisoned(_)) => {
+                    return Err(InternalError::new_err(
+                        "this Simulation stopped at an internal error in an earlier call and \
+                         cannot be used again; build a new one (or resume from its file)",
+                    ));
+                }
+            };
+            f(&mut state)
+        })
+    }
+}
+
+impl State {
     /// Advances to `target` with the GIL released, checking Ctrl-C every [`SIGNAL_CHECK`].
     fn advance(&mut self, py: Python<'_>, target: f64) -> PyResult<()> {
         loop {
@@ -61,6 +96,10 @@ impl PySimulation {
 
     fn time(&self) -> f64 {
         with_simulation!(&self.sim, s => s.time)
+    }
+
+    fn len(&self) -> usize {
+        with_simulation!(&self.sim, s => s.particles.len())
     }
 }
 
@@ -87,12 +126,14 @@ impl PySimulation {
         }
         let threads = threads.map(|t| t.min(cores));
         let c = case.inner.clone();
-        let sim = py.detach(|| c.build(threads)).map_err(case_error)?;
+        let sim = guard(|| py.detach(|| c.build(threads)).map_err(case_error))?;
         Ok(Self {
-            sim,
-            case: case.inner.clone(),
-            writers: Vec::new(),
-            resumed_from: None,
+            state: Mutex::new(State {
+                sim,
+                case: case.inner.clone(),
+                writers: Vec::new(),
+                resumed_from: None,
+            }),
         })
     }
 
@@ -109,35 +150,41 @@ impl PySimulation {
         overrides: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let overrides = crate::convert::overrides(overrides)?;
-        let index = RunFile::open(&path).map_err(io_error)?;
-        let case = index.recorded_case(&overrides).map_err(case_error)?;
-        let mut this = Self::new(py, &PyCase { inner: case }, threads)?;
-        let restored = match &mut this.sim {
-            AnySimulation::D2(s) => index.checkpoint::<2>().map(|c| s.restore(c)),
-            AnySimulation::D3(s) => index.checkpoint::<3>().map(|c| s.restore(c)),
-        };
-        restored
-            .map_err(io_error)?
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
-        this.resumed_from = Some(path);
+        let index = guard(|| RunFile::open(&path).map_err(io_error))?;
+        let case = guard(|| index.recorded_case(&overrides).map_err(case_error))?;
+        let this = Self::new(py, &PyCase { inner: case }, threads)?;
+        this.with(|st| {
+            let restored = match &mut st.sim {
+                AnySimulation::D2(s) => index.checkpoint::<2>().map(|c| s.restore(c)),
+                AnySimulation::D3(s) => index.checkpoint::<3>().map(|c| s.restore(c)),
+            };
+            restored
+                .map_err(io_error)?
+                .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+            st.resumed_from = Some(path);
+            Ok(())
+        })?;
         Ok(this)
     }
 
     /// Advances `n` time steps (CFL-limited, not clipped to output times).
     #[pyo3(signature = (n=1))]
-    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+    fn step(&self, py: Python<'_>, n: usize) -> PyResult<()> {
         let mut done = 0;
         while done < n {
-            let result = py.detach(|| {
-                let start = Instant::now();
-                let mut k = 0;
-                while done + k < n && start.elapsed() < SIGNAL_CHECK {
-                    with_simulation!(&mut self.sim, s => s.step(f64::INFINITY))?;
-                    k += 1;
-                }
-                Ok::<usize, sphale_core::time::simulation::Instability>(k)
-            });
-            done += result.map_err(|e| InstabilityError::new_err(e.to_string()))?;
+            let k = self.with(|st| {
+                py.detach(|| {
+                    let start = Instant::now();
+                    let mut k = 0;
+                    while done + k < n && start.elapsed() < SIGNAL_CHECK {
+                        with_simulation!(&mut st.sim, s => s.step(f64::INFINITY))?;
+                        k += 1;
+                    }
+                    Ok::<usize, sphale_core::time::simulation::Instability>(k)
+                })
+                .map_err(|e| InstabilityError::new_err(e.to_string()))
+            })?;
+            done += k;
             py.check_signals()?;
         }
         Ok(())
@@ -155,9 +202,9 @@ impl PySimulation {
         callback: Option<Py<PyAny>>,
     ) -> PyResult<bool> {
         let py = slf.py();
-        let targets = {
-            let this = slf.borrow();
-            let t = &this.case.spec.time;
+        let this = slf.get();
+        let targets = this.with(|st| {
+            let t = &st.case.spec.time;
             let until = until.unwrap_or(t.end);
             let every = every.or(if until == t.end {
                 t.output_interval
@@ -169,7 +216,7 @@ impl PySimulation {
                     "every must be a positive, finite time",
                 ));
             }
-            let now = this.time();
+            let now = st.time();
             if !until.is_finite() {
                 return Err(PyValueError::new_err(format!(
                     "until = {until}: give a finite end time"
@@ -180,10 +227,11 @@ impl PySimulation {
                     "until = {until} is before the simulation's time {now}; a run only goes forward"
                 )));
             }
-            Schedule::new(now, until, every)
-        };
+            Ok(Schedule::new(now, until, every))
+        })?;
         for target in targets {
-            slf.borrow_mut().advance(py, target)?;
+            // The lock is released around the callback, which may read the simulation.
+            this.with(|st| st.advance(py, target))?;
             if let Some(cb) = &callback {
                 let keep = cb.call1(py, (slf,))?;
                 if keep.bind(py).is_instance_of::<pyo3::types::PyBool>()
@@ -198,14 +246,14 @@ impl PySimulation {
 
     /// Simulated time.
     #[getter]
-    fn get_time(&self) -> f64 {
-        self.time()
+    fn get_time(&self) -> PyResult<f64> {
+        self.with(|st| Ok(st.time()))
     }
 
     /// Size of the last step (0 before the first).
     #[getter]
-    fn dt(&self) -> f64 {
-        with_simulation!(&self.sim, s => s.last_dt())
+    fn dt(&self) -> PyResult<f64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.last_dt())))
     }
 
     /// The last step (None before the first): ``dt``, ``limit`` (what set it: "rule",
@@ -215,7 +263,7 @@ impl PySimulation {
     /// positivity limit that caps the next step).
     #[getter]
     fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(r) = with_simulation!(&self.sim, s => s.last_step()) else {
+        let Some(r) = self.with(|st| Ok(with_simulation!(&st.sim, s => s.last_step())))? else {
             return Ok(None);
         };
         let out = PyDict::new(py);
@@ -230,178 +278,205 @@ impl PySimulation {
 
     /// Completed steps.
     #[getter]
-    fn steps(&self) -> u64 {
-        with_simulation!(&self.sim, s => s.step)
+    fn steps(&self) -> PyResult<u64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.step)))
     }
 
     /// Worker threads of this simulation.
     #[getter]
-    fn threads(&self) -> usize {
-        with_simulation!(&self.sim, s => s.threads())
+    fn threads(&self) -> PyResult<usize> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.threads())))
     }
 
     /// Number of particles.
-    fn __len__(&self) -> usize {
-        with_simulation!(&self.sim, s => s.particles.len())
+    fn __len__(&self) -> PyResult<usize> {
+        self.with(|st| Ok(st.len()))
     }
 
     /// 2 or 3.
     #[getter]
-    fn dimension(&self) -> usize {
-        self.case.spec.dimension
+    fn dimension(&self) -> PyResult<usize> {
+        self.with(|st| Ok(st.case.spec.dimension))
     }
 
     /// The case this simulation runs.
     #[getter]
-    fn case(&self) -> PyCase {
-        PyCase {
-            inner: self.case.clone(),
-        }
+    fn case(&self) -> PyResult<PyCase> {
+        self.with(|st| {
+            Ok(PyCase {
+                inner: st.case.clone(),
+            })
+        })
     }
 
     /// Positions, (N, d) float64, in ascending id.
     #[getter]
-    fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        with_simulation!(&self.sim, s => vectors(py, s, |i| s.particles.x[i]))
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => vectors(py, s, |i| s.particles.x[i]))))
     }
 
     /// Velocities, (N, d) float64, in ascending id.
     #[getter]
-    fn get_velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        with_simulation!(&self.sim, s => vectors(py, s, |i| s.particles.v[i]))
+    fn get_velocity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => vectors(py, s, |i| s.particles.v[i]))))
     }
 
     /// Sets the velocities from an (N, d) array in ascending id (steering).
     #[setter]
-    fn set_velocity(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_velocity(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let (v, shape) = float_array(py, value, "velocity")?;
-        let d = self.case.spec.dimension;
-        let n = self.__len__();
-        if shape != [n, d] || v.iter().any(|x| !x.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "velocity must be a finite ({n}, {d}) array, got shape {shape:?}"
-            )));
-        }
-        with_simulation!(&mut self.sim, s => {
-            for (k, i) in s.particles.id_order().into_iter().enumerate() {
-                s.particles.v[i] = Vector::from_column_slice(&v[k * d..(k + 1) * d]);
+        self.with(|st| {
+            let d = st.case.spec.dimension;
+            let n = st.len();
+            if shape != [n, d] || v.iter().any(|x| !x.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "velocity must be a finite ({n}, {d}) array, got shape {shape:?}"
+                )));
             }
-        });
-        Ok(())
+            with_simulation!(&mut st.sim, s => {
+                for (k, i) in s.particles.id_order().into_iter().enumerate() {
+                    s.particles.v[i] = Vector::from_column_slice(&v[k * d..(k + 1) * d]);
+                }
+            });
+            Ok(())
+        })
     }
 
     /// Densities, (N,) float64, in ascending id.
     #[getter]
-    fn get_density<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(
-            py,
-            with_simulation!(&self.sim, s => by_id(s, |i| s.particles.rho[i])),
-        )
+    fn get_density<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.with(|st| {
+            Ok(PyArray1::from_vec(
+                py,
+                with_simulation!(&st.sim, s => by_id(s, |i| s.particles.rho[i])),
+            ))
+        })
     }
 
     /// Sets the densities from an (N,) array in ascending id (steering).
     #[setter]
-    fn set_density(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_density(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let (rho, shape) = float_array(py, value, "density")?;
-        let n = self.__len__();
-        if shape != [n] || rho.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-            return Err(PyValueError::new_err(format!(
-                "density must be a positive finite ({n},) array, got shape {shape:?}"
-            )));
-        }
-        with_simulation!(&mut self.sim, s => {
-            for (k, i) in s.particles.id_order().into_iter().enumerate() {
-                s.particles.rho[i] = rho[k];
+        self.with(|st| {
+            let n = st.len();
+            if shape != [n] || rho.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+                return Err(PyValueError::new_err(format!(
+                    "density must be a positive finite ({n},) array, got shape {shape:?}"
+                )));
             }
-        });
-        Ok(())
+            with_simulation!(&mut st.sim, s => {
+                for (k, i) in s.particles.id_order().into_iter().enumerate() {
+                    s.particles.rho[i] = rho[k];
+                }
+            });
+            Ok(())
+        })
     }
 
     /// Pressures p(ρ), (N,) float64, in ascending id.
     #[getter]
-    fn pressure<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let p = with_simulation!(&self.sim, s => {
-            let p = s.pressure();
-            by_id(s, |i| p[i])
-        });
-        PyArray1::from_vec(py, p)
+    fn pressure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.with(|st| {
+            let p = with_simulation!(&st.sim, s => {
+                let p = s.pressure();
+                by_id(s, |i| p[i])
+            });
+            Ok(PyArray1::from_vec(py, p))
+        })
     }
 
     /// Mass fractions Y of the first ``[[material]]``, (N,) float64, in ascending id; None for
     /// a one-fluid case.
     #[getter]
-    fn mass_fraction<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        with_simulation!(&self.sim, s => {
-            (!s.particles.y.is_empty()).then(|| PyArray1::from_vec(py, by_id(s, |i| s.particles.y[i])))
+    fn mass_fraction<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        self.with(|st| {
+            Ok(with_simulation!(&st.sim, s => {
+                (!s.particles.y.is_empty()).then(|| PyArray1::from_vec(py, by_id(s, |i| s.particles.y[i])))
+            }))
         })
     }
 
     /// Volume fractions α of the first ``[[material]]`` (pressure equilibrium), (N,) float64,
     /// in ascending id; None for a one-fluid case.
     #[getter]
-    fn volume_fraction<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        with_simulation!(&self.sim, s => {
-            s.is_mixture().then(|| {
-                let alpha = s.volume_fraction();
-                PyArray1::from_vec(py, by_id(s, |i| alpha[i]))
-            })
+    fn volume_fraction<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        self.with(|st| {
+            Ok(with_simulation!(&st.sim, s => {
+                s.is_mixture().then(|| {
+                    let alpha = s.volume_fraction();
+                    PyArray1::from_vec(py, by_id(s, |i| alpha[i]))
+                })
+            }))
         })
     }
 
     /// Volumes (weights) ω, (N,) float64, in ascending id.
     #[getter]
-    fn volume<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(
-            py,
-            with_simulation!(&self.sim, s => by_id(s, |i| s.particles.omega[i])),
-        )
+    fn volume<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.with(|st| {
+            Ok(PyArray1::from_vec(
+                py,
+                with_simulation!(&st.sim, s => by_id(s, |i| s.particles.omega[i])),
+            ))
+        })
     }
 
     /// Masses ωρ, (N,) float64, in ascending id.
     #[getter]
-    fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(
-            py,
-            with_simulation!(&self.sim, s => by_id(s, |i| s.particles.mass(i))),
-        )
+    fn mass<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.with(|st| {
+            Ok(PyArray1::from_vec(
+                py,
+                with_simulation!(&st.sim, s => by_id(s, |i| s.particles.mass(i))),
+            ))
+        })
     }
 
     /// Particle ids, (N,) uint64, ascending.
     #[getter]
-    fn ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
-        PyArray1::from_vec(
-            py,
-            with_simulation!(&self.sim, s => by_id(s, |i| s.particles.id[i])),
-        )
+    fn ids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<u64>>> {
+        self.with(|st| {
+            Ok(PyArray1::from_vec(
+                py,
+                with_simulation!(&st.sim, s => by_id(s, |i| s.particles.id[i])),
+            ))
+        })
     }
 
     /// Particle kinds, (N,) uint8 (0 = fluid), in ascending id.
     #[getter]
-    fn kind<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
-        PyArray1::from_vec(
-            py,
-            with_simulation!(&self.sim, s => by_id(s, |i| s.particles.kind[i] as u8)),
-        )
+    fn kind<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        self.with(|st| {
+            Ok(PyArray1::from_vec(
+                py,
+                with_simulation!(&st.sim, s => by_id(s, |i| s.particles.kind[i] as u8)),
+            ))
+        })
     }
 
     /// Totals, extremes and shape: time, step, mass, momentum (d,), kinetic_energy, energy,
     /// rho_min, rho_max, angular_momentum (scalar in 2D, (3,) in 3D; about the centre of
     /// mass), r_max, aspect_ratio.
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let out = PyDict::new(py);
-        with_simulation!(&self.sim, s => {
-            let d = s.diagnostics();
-            out.set_item("time", d.time)?;
-            out.set_item("step", d.step)?;
-            for (name, values) in d.columns() {
-                if name == "momentum" || values.len() > 1 {
-                    out.set_item(name, PyArray1::from_vec(py, values))?;
-                } else {
-                    out.set_item(name, values[0])?;
+        self.with(|st| {
+            let out = PyDict::new(py);
+            with_simulation!(&st.sim, s => {
+                let d = s.diagnostics();
+                out.set_item("time", d.time)?;
+                out.set_item("step", d.step)?;
+                for (name, values) in d.columns() {
+                    if name == "momentum" || values.len() > 1 {
+                        out.set_item(name, PyArray1::from_vec(py, values))?;
+                    } else {
+                        out.set_item(name, values[0])?;
+                    }
                 }
-            }
-        });
-        Ok(out)
+            });
+            Ok(out)
+        })
     }
 
     /// Pressure at `points` ((M, d) array) by Shepard interpolation; NaN away from the fluid.
@@ -410,39 +485,41 @@ impl PySimulation {
         py: Python<'py>,
         points: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let d = self.case.spec.dimension;
+        let d = self.dimension()?;
         let values = point_array(py, points, d)?;
-        let p = with_simulation!(&self.sim, s => {
-            let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
-            py.detach(|| s.probe_pressure(&pts))
-        });
+        let p = self.with(|st| {
+            Ok(with_simulation!(&st.sim, s => {
+                let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
+                py.detach(|| s.probe_pressure(&pts))
+            }))
+        })?;
         Ok(PyArray1::from_vec(py, p))
     }
 
     /// How many times a fluid particle crossed a wall surface and was put back by the
     /// containment; 0 while the wall pressure alone holds the fluid.
     #[getter]
-    fn wall_bounces(&self) -> u64 {
-        with_simulation!(&self.sim, s => s.wall_bounces())
+    fn wall_bounces(&self) -> PyResult<u64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.wall_bounces())))
     }
 
     /// Right-hand-side evaluations so far (one per stage of each step).
     #[getter]
-    fn evaluations(&self) -> u64 {
-        with_simulation!(&self.sim, s => s.evaluations())
+    fn evaluations(&self) -> PyResult<u64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.evaluations())))
     }
 
     /// Neighbour pairs visited so far, summed over the evaluations (pair interactions).
     #[getter]
-    fn pair_evaluations(&self) -> u64 {
-        with_simulation!(&self.sim, s => s.pair_evaluations())
+    fn pair_evaluations(&self) -> PyResult<u64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.pair_evaluations())))
     }
 
     /// Cell searches for the neighbour candidates so far (fewer than the evaluations: between
     /// two, each evaluation filters its neighbours from the candidates).
     #[getter]
-    fn neighbour_searches(&self) -> u64 {
-        with_simulation!(&self.sim, s => s.neighbour_searches())
+    fn neighbour_searches(&self) -> PyResult<u64> {
+        self.with(|st| Ok(with_simulation!(&st.sim, s => s.neighbour_searches())))
     }
 
     /// Pressure on wall sensors at `points` ((M, d) array, on a wall surface): the normal
@@ -455,7 +532,7 @@ impl PySimulation {
         points: &Bound<'_, PyAny>,
         radius: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let d = self.case.spec.dimension;
+        let d = self.dimension()?;
         let values = point_array(py, points, d)?;
         if let Some(r) = radius
             && !(r > 0.0 && r.is_finite())
@@ -464,11 +541,13 @@ impl PySimulation {
                 "radius = {r}: the sensor window radius must be a positive number"
             )));
         }
-        let p = with_simulation!(&self.sim, s => {
-            let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
-            let r = radius.unwrap_or(2.0 * s.smoothing_length());
-            py.detach(|| s.wall_pressure(&pts, r))
-        });
+        let p = self.with(|st| {
+            Ok(with_simulation!(&st.sim, s => {
+                let pts: Vec<_> = values.chunks_exact(d).map(Vector::from_column_slice).collect();
+                let r = radius.unwrap_or(2.0 * s.smoothing_length());
+                py.detach(|| s.wall_pressure(&pts, r))
+            }))
+        })?;
         Ok(PyArray1::from_vec(py, p))
     }
 
@@ -476,39 +555,43 @@ impl PySimulation {
     /// file already there must hold this case (its outputs are kept and the new ones follow);
     /// `overwrite=True` replaces it instead, on this simulation's first write to it.
     #[pyo3(signature = (path, overwrite=false))]
-    fn write(&mut self, path: PathBuf, overwrite: bool) -> PyResult<()> {
-        let k = match self.writers.iter().position(|(p, _)| *p == path) {
-            Some(k) => k,
-            None => {
-                let file = OutputFile::create(
-                    &path,
-                    &self.case.text,
-                    &self.case.name,
-                    self.case.spec.dimension,
-                    if overwrite {
-                        Existing::Overwrite
-                    } else if self.resumed_from.as_ref() == Some(&path) {
-                        Existing::Resume
-                    } else {
-                        Existing::Append
-                    },
-                )
-                .map_err(io_error)?;
-                self.writers.push((path, file));
-                self.writers.len() - 1
-            }
-        };
-        let file = &mut self.writers[k].1;
-        with_simulation!(&self.sim, s => file.write(s, &s.diagnostics())).map_err(io_error)
+    fn write(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
+        self.with(|st| {
+            let k = match st.writers.iter().position(|(p, _)| *p == path) {
+                Some(k) => k,
+                None => {
+                    let file = OutputFile::create(
+                        &path,
+                        &st.case.text,
+                        &st.case.name,
+                        st.case.spec.dimension,
+                        if overwrite {
+                            Existing::Overwrite
+                        } else if st.resumed_from.as_ref() == Some(&path) {
+                            Existing::Resume
+                        } else {
+                            Existing::Append
+                        },
+                    )
+                    .map_err(io_error)?;
+                    st.writers.push((path, file));
+                    st.writers.len() - 1
+                }
+            };
+            let file = &mut st.writers[k].1;
+            with_simulation!(&st.sim, s => file.write(s, &s.diagnostics())).map_err(io_error)
+        })
     }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "<sphale.Simulation '{}': {} particles, t = {:.6e}, {} steps>",
-            self.case.name,
-            self.__len__(),
-            self.time(),
-            self.steps()
-        )
+    fn __repr__(&self) -> PyResult<String> {
+        self.with(|st| {
+            Ok(format!(
+                "<sphale.Simulation '{}': {} particles, t = {:.6e}, {} steps>",
+                st.case.name,
+                st.len(),
+                st.time(),
+                with_simulation!(&st.sim, s => s.step)
+            ))
+        })
     }
 }

@@ -16,6 +16,9 @@ class CaseError(ValueError):
 class InstabilityError(RuntimeError):
     """The run went unstable; the simulation was rolled back to the last good step."""
 
+class InternalError(RuntimeError):
+    """An internal error of sphale (a bug); the simulation that raised it cannot be used again."""
+
 class Case:
     """A validated case: parameters, resolved TOML text and optional particle arrays."""
 
