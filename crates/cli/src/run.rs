@@ -107,9 +107,7 @@ fn worker_threads(threads: Option<usize>) -> Result<Option<usize>, ExitCode> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     Ok(threads.map(|t| {
         if t > cores {
-            note!(
-                "note: --threads {t} is more than this machine's {cores} cores; using {cores}"
-            );
+            note!("note: --threads {t} is more than this machine's {cores} cores; using {cores}");
         }
         t.min(cores)
     }))
@@ -336,7 +334,8 @@ fn drive<const D: usize>(
                     bar.abandon();
                     note!(
                         "interrupted at t = {:.6e} (step {}); the state there was written as the last output",
-                        sim.time, sim.step
+                        sim.time,
+                        sim.step
                     );
                     code = ExitCode::from(INTERRUPTED);
                     break;

@@ -946,8 +946,16 @@ fn a_closed_pipe_is_not_an_error() {
         child.wait().unwrap().code()
     };
     assert_eq!(closed(&["check", case.to_str().unwrap()]), Some(0));
-    let code = closed(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let code = closed(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, Some(0));
     let file = hdf5::File::open(out.join("tiny.h5")).unwrap();
-    assert_eq!(file.group("output").unwrap().member_names().unwrap().len(), 3);
+    assert_eq!(
+        file.group("output").unwrap().member_names().unwrap().len(),
+        3
+    );
 }

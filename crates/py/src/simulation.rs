@@ -399,10 +399,7 @@ impl PySimulation {
     /// Volume fractions α of the first ``[[material]]`` (pressure equilibrium), (N,) float64,
     /// in ascending id; None for a one-fluid case.
     #[getter]
-    fn volume_fraction<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+    fn volume_fraction<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
         self.with(|st| {
             Ok(with_simulation!(&st.sim, s => {
                 s.is_mixture().then(|| {

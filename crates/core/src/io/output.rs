@@ -462,8 +462,11 @@ fn write_checkpoint<const D: usize>(
         let ds = if g.link_exists(name) {
             g.dataset(name)?
         } else {
+            // A fixed chunk, not one sized to the first write: `search_x` is empty at the
+            // first checkpoint, and one-row chunks made every later write of a million rows
+            // cost HDF5 a selection per row (0.8 GB at 0.22 M particles).
             g.new_dataset::<f64>()
-                .chunk((CHECKPOINT_CHUNK.min(rows.max(1)), D))
+                .chunk((CHECKPOINT_CHUNK, D))
                 .shape((0.., D))
                 .create(name)?
         };

@@ -41,10 +41,30 @@ impl Exponent {
     #[inline]
     fn pow(&self, x: f64) -> f64 {
         match self.integer {
-            Some(n) => x.powi(n),
+            Some(n) => powi(x, n),
             None => x.powf(self.value),
         }
     }
+}
+
+/// x^n by repeated squaring, inlined: `f64::powi` with an exponent known only at run time is a
+/// call to compiler-rt's `__powidf2` (3 % of a Tait step). The multiplications come in that
+/// routine's order, so the results are the same to the bit.
+#[inline(always)]
+fn powi(mut x: f64, n: i32) -> f64 {
+    let mut b = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if b & 1 == 1 {
+            r *= x;
+        }
+        b >>= 1;
+        if b == 0 {
+            break;
+        }
+        x *= x;
+    }
+    if n < 0 { 1.0 / r } else { r }
 }
 
 /// Tait / Cole: p = B[(ρ/ρ0)^γ − 1] + p_b, B = ρ0 c0²/γ (R. H. Cole (1948), Underwater

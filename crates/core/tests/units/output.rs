@@ -107,3 +107,27 @@ fn a_lost_sidecar_is_written_again() {
             .ends_with("</Xdmf>\n")
     );
 }
+
+/// The checkpoint's vector datasets are chunked by a fixed number of rows, whatever their
+/// first write held: sized to it, `search_x` (empty before the first neighbour search) had
+/// one-row chunks, and every later checkpoint of N particles cost HDF5 a selection per row
+/// (0.8 GB and 15 s a write at a million particles).
+#[test]
+fn checkpoint_chunks_do_not_follow_the_first_write() {
+    let case = Case::from_text(CASE, "units", None, &[]).unwrap();
+    let path = scratch("chunks");
+    let AnySimulation::D2(mut sim) = case.build(Some(1)).unwrap() else {
+        panic!("a 2D case")
+    };
+    let mut file = OutputFile::create(&path, &case.text, &case.name, 2, Existing::Refuse).unwrap();
+    file.write(&sim, &sim.diagnostics()).unwrap();
+    sim.step(f64::INFINITY).unwrap();
+    file.write(&sim, &sim.diagnostics()).unwrap();
+    drop(file);
+    let h5 = hdf5::File::open(&path).unwrap();
+    for name in ["x", "v", "search_x"] {
+        let ds = h5.dataset(&format!("checkpoint/{name}")).unwrap();
+        assert_eq!(ds.shape(), [sim.particles.len(), 2], "{name}");
+        assert_eq!(ds.chunk(), Some(vec![4096, 2]), "{name}");
+    }
+}
