@@ -19,6 +19,9 @@ particle-evaluations/s, pair interactions/s, peak resident memory and the case's
   rotating_patch   kinetic-energy loss at t ω = 1 (the exact flow keeps its energy)
   dam_break_pysph  surge front against Koshizuka & Oka's experiment: mean |Z − Z_exp| over
                    their points with T = t √(2g/a) ≤ 2.7 (t ≤ 0.3 s)
+  dam_break_tank   the tank impact's surge front before the impact (T = t √(g/H) ≤ 2.3)
+                   against TrixiParticles' converged H/Δx = 400 run (WCSPH): mean |x_f − x_ref|/H
+                   over its samples, a convergence measure (PySPH has no run of this scene)
 
 PySPH (scripts/peers/pysph_install.sh builds it into target/peers/pysph on first use) runs its
 own examples on the same scenes at matched resolutions: `taylor_green` with EDAC, its best
@@ -56,7 +59,11 @@ LADDER = {
     "shock_tube": ([100, 200, 400], [100, 200]),  # 1/Δx
     "rotating_patch": ([25, 50, 100], [25, 50]),  # L/Δx
     "dam_break_pysph": ([0.04, 0.02, 0.01], [0.04, 0.02]),  # Δx [m]
+    "dam_break_tank": ([10, 20, 40, 80], [20, 40]),  # H/Δx
 }
+TRIXI_REF = ROOT / "docs" / "validation" / "data" / "trixiparticles_wcsph_400_dambreak2d.csv"
+# The tank impact's front is compared up to here (the front reaches the wall at T ≈ 2.36).
+TANK_T_END = 2.3
 # Δx of the scaling runs on PySPH's scene (fluid particles 2 m² / Δx², walls besides).
 SCALING_DX = [0.02, 0.01, 0.0031, 0.0014]
 SCALING_STEPS = 20
@@ -89,6 +96,15 @@ def ko_front_error(t, front, a=1.0, g=9.81):
     return float(np.mean(np.abs(np.interp(data[inside, 0], T, Z) - data[inside, 1])))
 
 
+def tank_front_error(t, front, h=0.6, g=9.81):
+    """Mean |x_f − x_ref| / H over the reference's samples with T = t √(g/H) ≤ TANK_T_END."""
+    ref = np.loadtxt(TRIXI_REF, delimiter=",", comments="#", skiprows=5)
+    T = np.asarray(t) * math.sqrt(g / h)
+    inside = (ref[:, 0] <= min(T[-1], TANK_T_END) + 1e-9)
+    ours = np.interp(ref[inside, 0], T, np.asarray(front) / h)
+    return float(np.mean(np.abs(ours - ref[inside, 1])))
+
+
 def sphale_case(name, flux, res):
     import sphale
 
@@ -103,6 +119,9 @@ def sphale_case(name, flux, res):
                      "fluid.0.region.0.max": [0.0, width]})
     elif name == "dam_break_pysph":
         over["resolution.dx"] = res
+    elif name == "dam_break_tank":
+        over["resolution.dx"] = 0.6 / res
+        over["time.end"] = TANK_T_END / math.sqrt(9.81 / 0.6)
     if name == "rotating_patch":
         over["time.end"] = 1.0
     return sphale.Case.from_toml(path, overrides=over)
@@ -116,11 +135,12 @@ def run_sphale(name, flux, res, threads):
     n = len(sim)
     ke0 = sim.diagnostics()["kinetic_energy"]
     front = []
-    if name == "dam_break_pysph":
+    fronts = ("dam_break_pysph", "dam_break_tank")
+    if name in fronts:
         record = lambda s: front.append((s.time, float(s.positions[s.kind == 0][:, 0].max())))
         record(sim)
     start = time.perf_counter()
-    if name == "dam_break_pysph":
+    if name in fronts:
         sim.run(every=0.005, callback=record)
     else:
         sim.run()
@@ -134,6 +154,9 @@ def run_sphale(name, flux, res, threads):
         error = float(np.mean(np.abs(rho[inside] - exact)) / 100.0)
     elif name == "rotating_patch":
         error = 1.0 - sim.diagnostics()["kinetic_energy"] / ke0
+    elif name == "dam_break_tank":
+        t, z = zip(*front)
+        error = tank_front_error(t, z)
     else:
         t, z = zip(*front)
         error = ko_front_error(t, z)
@@ -291,7 +314,8 @@ def plot(rows, out):
     labels = {"taylor_green": "Taylor–Green, L1 |v| at t = 2",
               "shock_tube": "shock tube, L1 ρ / (ρL − ρR)",
               "rotating_patch": "rotating patch, KE loss at tω = 1",
-              "dam_break_pysph": "PySPH dam break, front vs Koshizuka & Oka"}
+              "dam_break_pysph": "PySPH dam break, front vs Koshizuka & Oka",
+              "dam_break_tank": "tank impact, front vs H/Δx = 400 (T ≤ 2.3)"}
     for name in sorted({r["case"] for r in rows}):
         fig, ax = plt.subplots(figsize=(5.5, 4))
         for (code, scheme) in sorted({(r["code"], r["scheme"]) for r in rows if r["case"] == name}):

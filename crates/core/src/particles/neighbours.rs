@@ -1,12 +1,11 @@
 //! Cell-linked-list neighbour search over the kernel support, periodic in any axes, with
 //! Verlet-style candidate lists.
 //!
-//! Every particle keeps its own row of neighbours, each with the kernel value and gradient as
-//! seen from that particle; the separation is recomputed from the positions where a row is read
-//! (a subtraction, against 16 bytes more per entry to store and stream). A pair therefore
-//! appears in both rows, with rij and ∇W exactly negated (IEEE subtraction and the radial
-//! kernel are symmetric), so a pass that visits particle i reads one contiguous row instead of
-//! jumping through a pair list. Rows are kept in chunks of consecutive particles that are filled in parallel and keep
+//! Every particle keeps its own row of neighbours, each with the separation and the kernel
+//! value and gradient as seen from that particle. A pair therefore appears in both rows, with
+//! rij and ∇W exactly negated (IEEE subtraction and the radial kernel are symmetric), so a
+//! pass that visits particle i reads one contiguous row instead of jumping through a pair
+//! list. Rows are kept in chunks of consecutive particles that are filled in parallel and keep
 //! their storage between stages. For quantities computed once per pair ([`PairSlots`]), each
 //! fluid–fluid entry knows the pair's slot, kept with the lower-index particle's chunk.
 //!
@@ -22,12 +21,13 @@
 use crate::{Domain, Vector};
 use rayon::prelude::*;
 
-/// One neighbour j of particle i, as i sees it (what reading a row gives).
+/// One neighbour j of particle i, as i sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Neighbour<const D: usize> {
     /// Separation x_i − x_j (minimum image).
     pub rij: Vector<D>,
-    /// (1/r) dW/dr at r = |x_i − x_j|, so that ∇W_ij = `dw` r_ij ([`Neighbour::grad`]).
+    /// (1/r) dW/dr at r = |x_i − x_j|, so that ∇W_ij = `dw` r_ij ([`Neighbour::grad`]): a
+    /// scalar rather than the vector saves a sixth of the rows' memory.
     pub dw: f64,
     /// W_ij.
     pub w: f64,
@@ -42,51 +42,6 @@ impl<const D: usize> Neighbour<D> {
         self.rij * self.dw
     }
 }
-
-/// What a row stores of a neighbour: 24 bytes, where the separation and the gradient vector
-/// would take 40 and 56 more in 2D and 3D.
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    dw: f64,
-    w: f64,
-    j: u32,
-}
-
-/// A row read as [`Neighbour`]s: each separation is the minimum image of x_i − x_j from the
-/// positions the rows were built with, the same numbers as at the build.
-#[derive(Clone)]
-pub struct Row<'a, const D: usize> {
-    entries: std::slice::Iter<'a, Entry>,
-    xi: Vector<D>,
-    x: &'a [Vector<D>],
-    /// The domain if it has a periodic axis (one test per entry instead of one per axis).
-    periodic: Option<&'a Domain<D>>,
-}
-
-impl<const D: usize> Iterator for Row<'_, D> {
-    type Item = Neighbour<D>;
-
-    #[inline(always)]
-    fn next(&mut self) -> Option<Neighbour<D>> {
-        let e = self.entries.next()?;
-        let d = self.xi - self.x[e.j as usize];
-        Some(Neighbour {
-            rij: match self.periodic {
-                Some(domain) => domain.minimum_image(d),
-                None => d,
-            },
-            dw: e.dw,
-            w: e.w,
-            j: e.j,
-        })
-    }
-
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        self.entries.size_hint()
-    }
-}
-
-impl<const D: usize> ExactSizeIterator for Row<'_, D> {}
 
 /// Particles per chunk of rows: small enough that both threads get many chunks, large
 /// enough that a chunk's row offsets and entries are long contiguous runs.
@@ -355,10 +310,7 @@ impl<const D: usize> CellGrid<D> {
 /// Every particle's neighbours closer than the search radius, with kernel values.
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
-    rows: Vec<Rows<Entry>>,
-    /// The positions and the domain the rows were built with, to read separations from.
-    x: Vec<Vector<D>>,
-    domain: Option<Domain<D>>,
+    rows: Vec<Rows<Neighbour<D>>>,
     /// Per chunk and fluid–fluid candidate (i → j) with j > i: the slot in this chunk's
     /// [`PairSlots`] of the pair if it is a neighbour now (the count of such pairs before it).
     rank: Vec<Vec<u32>>,
@@ -414,9 +366,6 @@ impl<const D: usize> NeighbourList<D> {
         if !self.candidates.cover(x, domain, radius, fluid) {
             self.search(x, domain, radius, fluid);
         }
-        self.x.clear();
-        self.x.extend_from_slice(x);
-        self.domain = Some(*domain);
         let r2 = radius * radius;
         let chunks = n.div_ceil(CHUNK);
         self.rows.resize_with(chunks, Rows::default);
@@ -451,12 +400,13 @@ impl<const D: usize> NeighbourList<D> {
                     for e in from..to {
                         let j = cand.entries[e];
                         let ju = j as usize;
-                        let d2 = domain.minimum_image(xi - x[ju]).norm_squared();
+                        let rij = domain.minimum_image(xi - x[ju]);
+                        let d2 = rij.norm_squared();
                         if d2 >= r2 {
                             continue;
                         }
                         let (w, dw) = kernel(d2.sqrt());
-                        let nb = Entry { dw, w, j };
+                        let nb = Neighbour { rij, dw, w, j };
                         if e >= wall {
                             rows.walls.push(nb);
                             continue;
@@ -579,7 +529,6 @@ impl<const D: usize> NeighbourList<D> {
         slots: &mut PairSlots<T>,
         value: impl Fn(usize, &Neighbour<D>) -> T + Sync,
     ) {
-        let (x, domain) = (&self.x[..], self.domain());
         slots.chunks.resize_with(self.rows.len(), Vec::new);
         slots
             .chunks
@@ -590,17 +539,9 @@ impl<const D: usize> NeighbourList<D> {
                 out.clear();
                 out.reserve(self.pairs[c] + self.pairs[c] / 16);
                 for (i, row) in chunk.fluid_rows(c, fluid) {
-                    let xi = x[i];
-                    for e in &chunk.entries[row] {
-                        if e.j as usize > i {
-                            let rij = domain.minimum_image(xi - x[e.j as usize]);
-                            let nb = Neighbour {
-                                rij,
-                                dw: e.dw,
-                                w: e.w,
-                                j: e.j,
-                            };
-                            out.push(value(i, &nb));
+                    for nb in &chunk.entries[row] {
+                        if nb.j as usize > i {
+                            out.push(value(i, nb));
                         }
                     }
                 }
@@ -620,12 +561,11 @@ impl<const D: usize> NeighbourList<D> {
         let (c, k) = (i / CHUNK, i % CHUNK);
         let chunk = &self.rows[c];
         let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-        let row = self.read(i, from, to);
-        for (nb, &slot) in row.zip(&self.slot[c][from..to]) {
+        for (nb, &slot) in chunk.entries[from..to].iter().zip(&self.slot[c][from..to]) {
             let j = nb.j as usize;
             let lower = j > i;
             let owner = if lower { c } else { j / CHUNK };
-            f(&nb, slots.chunks[owner][slot as usize], lower);
+            f(nb, slots.chunks[owner][slot as usize], lower);
         }
     }
 
@@ -660,23 +600,8 @@ impl<const D: usize> NeighbourList<D> {
         self.searches
     }
 
-    /// Entries `from..to` of particle `i`'s chunk, read as neighbours of `i`.
     #[inline]
-    fn read(&self, i: usize, from: usize, to: usize) -> Row<'_, D> {
-        Row {
-            entries: self.rows[i / CHUNK].entries[from..to].iter(),
-            xi: self.x[i],
-            x: &self.x,
-            periodic: Some(self.domain()).filter(|d| d.periodic.contains(&true)),
-        }
-    }
-
-    fn domain(&self) -> &Domain<D> {
-        self.domain.as_ref().expect("rows are read after a build")
-    }
-
-    #[inline]
-    fn row(&self, i: usize) -> (&Rows<Entry>, usize) {
+    fn row(&self, i: usize) -> (&Rows<Neighbour<D>>, usize) {
         (&self.rows[i / CHUNK], i % CHUNK)
     }
 
@@ -697,23 +622,23 @@ impl<const D: usize> NeighbourList<D> {
 
     /// All neighbours of `i`: fluid ones first, then walls.
     #[inline]
-    pub fn neighbours(&self, i: usize) -> Row<'_, D> {
+    pub fn neighbours(&self, i: usize) -> &[Neighbour<D>] {
         let (r, k) = self.row(i);
-        self.read(i, r.start[k] as usize, r.start[k + 1] as usize)
+        &r.entries[r.start[k] as usize..r.start[k + 1] as usize]
     }
 
     /// The fluid neighbours of `i`.
     #[inline]
-    pub fn fluid_neighbours(&self, i: usize) -> Row<'_, D> {
+    pub fn fluid_neighbours(&self, i: usize) -> &[Neighbour<D>] {
         let (r, k) = self.row(i);
-        self.read(i, r.start[k] as usize, r.wall[k] as usize)
+        &r.entries[r.start[k] as usize..r.wall[k] as usize]
     }
 
     /// The wall neighbours of fluid particle `i` (none for a wall particle).
     #[inline]
-    pub fn wall_neighbours(&self, i: usize) -> Row<'_, D> {
+    pub fn wall_neighbours(&self, i: usize) -> &[Neighbour<D>] {
         let (r, k) = self.row(i);
-        self.read(i, r.wall[k] as usize, r.start[k + 1] as usize)
+        &r.entries[r.wall[k] as usize..r.start[k + 1] as usize]
     }
 
     /// Number of neighbours of `i`.

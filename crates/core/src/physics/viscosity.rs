@@ -52,6 +52,7 @@ impl Viscosity {
         kappa.par_extend((0..momentum.len()).into_par_iter().map(|i| {
             let sum: f64 = nl
                 .neighbours(i)
+                .iter()
                 .map(|nb| {
                     let r2 = nb.rij.norm_squared();
                     omega[nb.j as usize] * nb.rij.dot(&nb.grad()) * r2 / (r2 + eta2)
@@ -75,11 +76,11 @@ impl Viscosity {
             };
             let mut sum = Vector::<D>::zeros();
             for nb in nl.fluid_neighbours(i) {
-                sum += term(&nb, 0.5 * (kappa[i] + kappa[nb.j as usize]));
+                sum += term(nb, 0.5 * (kappa[i] + kappa[nb.j as usize]));
             }
             // A wall particle's own sum sees only its fluid side: the fluid particle's κ.
             for nb in nl.wall_neighbours(i) {
-                sum += term(&nb, kappa[i]);
+                sum += term(nb, kappa[i]);
             }
             *dq += sum * omega[i];
         });

@@ -174,7 +174,7 @@ where
         let fluid = walls.fluid(nl.len());
         (0..fluid)
             .flat_map(|i| {
-                nl.wall_neighbours(i).map(move |nb| {
+                nl.wall_neighbours(i).iter().map(move |nb| {
                     let w = nb.j as usize;
                     let (flux, _) = self.wall_exchange(&ws.omega, walls, f, i, w, &nb.grad());
                     WallLoad {

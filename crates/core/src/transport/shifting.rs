@@ -118,11 +118,11 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
             // (a wall particle's row holds only its fluid side).
             let mut cut_off = f.shepard[i] < CUT_OFF;
             for nb in nl.fluid_neighbours(i) {
-                sum += term(&nb);
+                sum += term(nb);
                 cut_off |= f.shepard[nb.j as usize] < CUT_OFF;
             }
             for nb in nl.wall_neighbours(i) {
-                sum += term(&nb);
+                sum += term(nb);
             }
             let mut shift = sum * (-2.0 * self.h * u_max);
             let limit = self.clamp * u_max;

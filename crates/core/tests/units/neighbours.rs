@@ -68,8 +68,8 @@ fn verify<const D: usize>(
     for (i, want) in expected.iter().enumerate() {
         // Fluid neighbours, then walls, each set complete (the order within is the
         // search's, fixed but not sorted).
-        let mut fluid_part: Vec<u32> = list.fluid_neighbours(i).map(|nb| nb.j).collect();
-        let mut wall_part: Vec<u32> = list.wall_neighbours(i).map(|nb| nb.j).collect();
+        let mut fluid_part: Vec<u32> = list.fluid_neighbours(i).iter().map(|nb| nb.j).collect();
+        let mut wall_part: Vec<u32> = list.wall_neighbours(i).iter().map(|nb| nb.j).collect();
         assert!(fluid_part.iter().all(|&j| (j as usize) < fluid));
         assert!(wall_part.iter().all(|&j| (j as usize) >= fluid));
         fluid_part.sort_unstable();
@@ -85,7 +85,11 @@ fn verify<const D: usize>(
             let (w, dw) = kernel(d.norm());
             assert_eq!((nb.w, nb.grad()), (w, nb.rij * dw));
             // The same pair from j's row: exactly the negated separation and gradient.
-            let back = list.neighbours(j).find(|b| b.j as usize == i).unwrap();
+            let back = list
+                .neighbours(j)
+                .iter()
+                .find(|b| b.j as usize == i)
+                .unwrap();
             assert_eq!((back.rij, back.grad(), back.w), (-nb.rij, -nb.grad(), nb.w));
         }
     }
