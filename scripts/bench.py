@@ -96,13 +96,15 @@ def ko_front_error(t, front, a=1.0, g=9.81):
     return float(np.mean(np.abs(np.interp(data[inside, 0], T, Z) - data[inside, 1])))
 
 
-def tank_front_error(t, front, h=0.6, g=9.81):
-    """Mean |x_f − x_ref| / H over the reference's samples with T = t √(g/H) ≤ TANK_T_END."""
+def tank_front_error(t, front, dx, h=0.6, g=9.81):
+    """Mean |x_f − x_ref| / H over the reference's samples with T = t √(g/H) ≤ TANK_T_END.
+    Both fronts are the leading particle's centre plus half its spacing (the reference's
+    Δx = H/400), so that resolutions compare where the water ends, not where centres sit."""
     ref = np.loadtxt(TRIXI_REF, delimiter=",", comments="#", skiprows=5)
     T = np.asarray(t) * math.sqrt(g / h)
     inside = (ref[:, 0] <= min(T[-1], TANK_T_END) + 1e-9)
-    ours = np.interp(ref[inside, 0], T, np.asarray(front) / h)
-    return float(np.mean(np.abs(ours - ref[inside, 1])))
+    ours = np.interp(ref[inside, 0], T, (np.asarray(front) + 0.5 * dx) / h)
+    return float(np.mean(np.abs(ours - (ref[inside, 1] + 0.5 / 400))))
 
 
 def sphale_case(name, flux, res):
@@ -156,7 +158,7 @@ def run_sphale(name, flux, res, threads):
         error = 1.0 - sim.diagnostics()["kinetic_energy"] / ke0
     elif name == "dam_break_tank":
         t, z = zip(*front)
-        error = tank_front_error(t, z)
+        error = tank_front_error(t, z, 0.6 / res)
     else:
         t, z = zip(*front)
         error = ko_front_error(t, z)

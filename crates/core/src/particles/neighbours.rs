@@ -33,6 +33,10 @@ pub struct Neighbour<const D: usize> {
     pub w: f64,
     /// Index j.
     pub j: u32,
+    /// For a fluid–fluid pair, its value's place in the [`PairSlots`]: in this chunk's slots
+    /// if j > i, else in j's chunk's (u32::MAX for a pair with a wall). It fills the padding
+    /// after `j`, so it costs no memory.
+    slot: u32,
 }
 
 impl<const D: usize> Neighbour<D> {
@@ -124,9 +128,12 @@ fn trim<T>(v: &mut Vec<T>) {
 #[derive(Debug, Default)]
 struct Candidates<const D: usize> {
     rows: Vec<Rows<u32>>,
-    /// Per chunk and fluid–fluid candidate (i → j): the index of (j → i) in the entries of
-    /// j's chunk (the candidates are symmetric, as the search is).
-    back: Vec<Vec<u32>>,
+    /// Per chunk and fluid–fluid candidate (i → j): if j < i, the index of (j → i) in the
+    /// entries of j's chunk (the candidates are symmetric, as the search is), set by the search;
+    /// if j > i, the pair's slot in this chunk's [`PairSlots`] when it is a neighbour now (the
+    /// count of such pairs before it), set by every build. One array: each kind of entry
+    /// needs only its own half.
+    link: Vec<Vec<u32>>,
     x: Vec<Vector<D>>,
     /// The search radius they serve (the candidates reach (1 + SKIN) times it).
     radius: f64,
@@ -311,12 +318,6 @@ impl<const D: usize> CellGrid<D> {
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
     rows: Vec<Rows<Neighbour<D>>>,
-    /// Per chunk and fluid–fluid candidate (i → j) with j > i: the slot in this chunk's
-    /// [`PairSlots`] of the pair if it is a neighbour now (the count of such pairs before it).
-    rank: Vec<Vec<u32>>,
-    /// Per chunk and fluid–fluid entry (i → j): the pair's slot, in this chunk's slots if
-    /// j > i, else in j's chunk's.
-    slot: Vec<Vec<u32>>,
     /// Per chunk, the number of its pairs (i → j, both fluid, j > i): the length of its
     /// [`PairSlots`].
     pairs: Vec<usize>,
@@ -369,26 +370,17 @@ impl<const D: usize> NeighbourList<D> {
         let r2 = radius * radius;
         let chunks = n.div_ceil(CHUNK);
         self.rows.resize_with(chunks, Rows::default);
-        self.rank.resize_with(chunks, Vec::new);
-        self.slot.resize_with(chunks, Vec::new);
         self.pairs.resize(chunks, 0);
-        let near = &self.candidates;
-        // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept, a
-        // lower one first notes where its pair's candidate sits in the partner's chunk.
-        (
-            &mut self.rows,
-            &mut self.rank,
-            &mut self.slot,
-            &mut self.pairs,
-        )
+        let near = &mut self.candidates;
+        // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept (and
+        // noted in its candidate's link), a lower one first holds where its pair's candidate
+        // sits in the partner's chunk.
+        (&mut self.rows, &mut self.pairs)
             .into_par_iter()
-            .zip(near.rows.par_iter().zip(near.back.par_iter()))
+            .zip(near.rows.par_iter().zip(near.link.par_iter_mut()))
             .enumerate()
-            .for_each(|(c, ((rows, rank, slot, pairs), (cand, back)))| {
+            .for_each(|(c, ((rows, pairs), (cand, link)))| {
                 rows.clear();
-                rank.clear();
-                rank.resize(cand.entries.len(), u32::MAX);
-                slot.clear();
                 let mut own = 0;
                 for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
                     let xi = x[i];
@@ -406,45 +398,51 @@ impl<const D: usize> NeighbourList<D> {
                             continue;
                         }
                         let (w, dw) = kernel(d2.sqrt());
-                        let nb = Neighbour { rij, dw, w, j };
+                        let mut nb = Neighbour {
+                            rij,
+                            dw,
+                            w,
+                            j,
+                            slot: u32::MAX,
+                        };
                         if e >= wall {
                             rows.walls.push(nb);
                             continue;
                         }
+                        if i < fluid {
+                            nb.slot = if ju > i {
+                                link[e] = own;
+                                own += 1;
+                                own - 1
+                            } else {
+                                link[e]
+                            };
+                        }
                         rows.entries.push(nb);
-                        slot.push(if i >= fluid {
-                            u32::MAX
-                        } else if ju > i {
-                            rank[e] = own;
-                            own += 1;
-                            own - 1
-                        } else {
-                            back[e]
-                        });
                     }
                     rows.end_row();
-                    slot.resize(rows.entries.len(), u32::MAX);
                 }
                 *pairs = own as usize;
                 trim(&mut rows.entries);
-                trim(slot);
             });
-        // A lower entry's slot is the rank its pair got in the partner's chunk.
-        let (rows, rank) = (&self.rows, &self.rank);
-        self.slot
-            .par_iter_mut()
-            .zip(rows.par_iter())
-            .enumerate()
-            .for_each(|(c, (slot, chunk))| {
-                for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for (s, nb) in slot[row.clone()].iter_mut().zip(&chunk.entries[row]) {
-                        let j = nb.j as usize;
-                        if j < i {
-                            *s = rank[j / CHUNK][*s as usize];
-                        }
+        // A lower entry's slot is the rank its pair got in the partner's chunk, now noted at
+        // the pair's upper candidate there.
+        let link = &self.candidates.link;
+        self.rows.par_iter_mut().enumerate().for_each(|(c, chunk)| {
+            for k in 0..chunk.wall.len() {
+                let i = c * CHUNK + k;
+                if i >= fluid {
+                    break;
+                }
+                let row = chunk.start[k] as usize..chunk.wall[k] as usize;
+                for nb in &mut chunk.entries[row] {
+                    let j = nb.j as usize;
+                    if j < i {
+                        nb.slot = link[j / CHUNK][nb.slot as usize];
                     }
                 }
-            });
+            }
+        });
     }
 
     /// The cell search for the candidate lists: every j within (1 + SKIN) `radius` of i.
@@ -493,20 +491,23 @@ impl<const D: usize> NeighbourList<D> {
                 }
                 trim(&mut rows.entries);
             });
-        // Where each fluid–fluid candidate's pair sits in the partner's row: found once per
-        // cell search, so that every stage finds a pair's slot directly.
-        candidates.back.resize_with(candidates.rows.len(), Vec::new);
+        // Where each lower fluid–fluid candidate's pair sits in the partner's row: found once
+        // per cell search, so that every stage finds a pair's slot directly.
+        candidates.link.resize_with(candidates.rows.len(), Vec::new);
         let rows = &candidates.rows;
         candidates
-            .back
+            .link
             .par_iter_mut()
             .zip(rows.par_iter())
             .enumerate()
-            .for_each(|(c, (back, chunk))| {
-                back.clear();
-                back.resize(chunk.entries.len(), u32::MAX);
+            .for_each(|(c, (link, chunk))| {
+                link.clear();
+                link.resize(chunk.entries.len(), u32::MAX);
                 for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for (b, &j) in back[row.clone()].iter_mut().zip(&chunk.entries[row]) {
+                    for (b, &j) in link[row.clone()].iter_mut().zip(&chunk.entries[row]) {
+                        if j as usize >= i {
+                            continue;
+                        }
                         let (other, m) = (&rows[j as usize / CHUNK], j as usize % CHUNK);
                         let start = other.start[m] as usize;
                         let found = other.entries[start..other.wall[m] as usize]
@@ -561,11 +562,11 @@ impl<const D: usize> NeighbourList<D> {
         let (c, k) = (i / CHUNK, i % CHUNK);
         let chunk = &self.rows[c];
         let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-        for (nb, &slot) in chunk.entries[from..to].iter().zip(&self.slot[c][from..to]) {
+        for nb in &chunk.entries[from..to] {
             let j = nb.j as usize;
             let lower = j > i;
             let owner = if lower { c } else { j / CHUNK };
-            f(nb, slots.chunks[owner][slot as usize], lower);
+            f(nb, slots.chunks[owner][nb.slot as usize], lower);
         }
     }
 
