@@ -428,6 +428,7 @@ fn fill<const D: usize, E: Material>(
         });
     }
     if s.wall.is_empty() {
+        particles.shrink_to_fit();
         return Ok((particles, Walls::none()));
     }
     // Deep enough that a fluid particle on the wall has a full kernel support behind it.
@@ -481,6 +482,7 @@ fn fill<const D: usize, E: Material>(
             walls.slip.push(w.slip);
         }
     }
+    particles.shrink_to_fit();
     Ok((particles, walls))
 }
 

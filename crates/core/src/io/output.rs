@@ -19,7 +19,8 @@ use crate::particles::neighbours::LastSearch;
 use crate::particles::{ParticleKind, Particles};
 use crate::time::simulation::{Checkpoint, Simulation};
 use hdf5::types::VarLenUnicode;
-use ndarray::{Array1, Array2};
+use ndarray::{Array1, Array2, ArrayView1};
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 /// An output file could not be written.
@@ -446,7 +447,7 @@ impl OutputFile {
 /// (with ghosts, whose count varies) are a resizable dataset.
 fn write_checkpoint<const D: usize>(
     file: &hdf5::File,
-    c: &Checkpoint<D>,
+    c: &Checkpoint<'_, D>,
     output: usize,
 ) -> hdf5::Result<()> {
     let g = if file.link_exists("checkpoint") {
@@ -473,7 +474,7 @@ fn write_checkpoint<const D: usize>(
         ds.resize((rows, D))?;
         ds.write(&data)
     };
-    let put1 = |name: &str, data: Array1<f64>| -> hdf5::Result<()> {
+    let put1 = |name: &str, data: ArrayView1<f64>| -> hdf5::Result<()> {
         if g.link_exists(name) {
             g.dataset(name)?.write(&data)
         } else {
@@ -485,12 +486,12 @@ fn write_checkpoint<const D: usize>(
     };
     put2("x", vectors(&p.x))?;
     put2("v", vectors(&p.v))?;
-    put1("rho", Array1::from(p.rho.clone()))?;
-    put1("omega", Array1::from(p.omega.clone()))?;
+    put1("rho", ArrayView1::from(&p.rho[..]))?;
+    put1("omega", ArrayView1::from(&p.omega[..]))?;
     if !p.y.is_empty() {
-        put1("y", Array1::from(p.y.clone()))?;
+        put1("y", ArrayView1::from(&p.y[..]))?;
     }
-    let ids = Array1::from(p.id.clone());
+    let ids = ArrayView1::from(&p.id[..]);
     let kinds = Array1::from_iter(p.kind.iter().map(|&k| k as u8));
     if g.link_exists("id") {
         g.dataset("id")?.write(&ids)?;
@@ -651,7 +652,7 @@ impl RunFile {
 
     /// The checkpoint of the run's last output (see [`Simulation::restore`]), or an error
     /// saying the file has none (files written before checkpoints existed).
-    pub fn checkpoint<const D: usize>(&self) -> Result<Checkpoint<D>, OutputError> {
+    pub fn checkpoint<const D: usize>(&self) -> Result<Checkpoint<'static, D>, OutputError> {
         if D != self.dimension {
             return Err(output_error(
                 &self.path,
@@ -700,14 +701,14 @@ impl RunFile {
         let search_x = vectors("search_x")?;
         let search = (!search_x.is_empty()).then(|| -> Result<_, OutputError> {
             Ok(LastSearch {
-                x: search_x,
+                x: Cow::Owned(search_x),
                 radius: float("search_radius")?,
                 fluid: count("search_fluid")? as usize,
                 searches: count("searches")?,
             })
         });
         Ok(Checkpoint {
-            particles,
+            particles: Cow::Owned(particles),
             time: float("time")?,
             step: count("step")?,
             dt_rho: float("dt_rho")?,

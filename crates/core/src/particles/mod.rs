@@ -59,6 +59,18 @@ impl<const D: usize> Particles<D> {
         self.kind.push(kind);
     }
 
+    /// Gives back the spare storage that growth by `push` left (up to half of every array);
+    /// the particle count is fixed once the case is built.
+    pub fn shrink_to_fit(&mut self) {
+        self.x.shrink_to_fit();
+        self.v.shrink_to_fit();
+        self.rho.shrink_to_fit();
+        self.omega.shrink_to_fit();
+        self.id.shrink_to_fit();
+        self.kind.shrink_to_fit();
+        self.y.shrink_to_fit();
+    }
+
     /// Number of fluid particles (they precede the walls).
     pub fn fluid_count(&self) -> usize {
         self.kind.partition_point(|&k| k == ParticleKind::Fluid)

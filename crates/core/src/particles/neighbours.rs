@@ -20,6 +20,7 @@
 
 use crate::{Domain, Vector};
 use rayon::prelude::*;
+use std::borrow::Cow;
 
 /// One neighbour j of particle i, as i sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,13 +114,14 @@ impl<T> Rows<T> {
     }
 }
 
-/// Gives back a chunk vector's spare storage beyond a sixteenth of its length. Grown by
-/// doubling, the chunks' vectors would keep up to twice what they hold for the rest of the run
-/// (the rows are half the memory); trimmed, they grow again only if a sixteenth is not enough.
+/// Gives back a chunk vector's spare storage beyond a 32nd of its length. Grown by doubling,
+/// the chunks' vectors would keep up to twice what they hold for the rest of the run (the rows
+/// are 40 % of the memory); trimmed, they grow again only if a 64th is not enough, which a
+/// chunk's neighbour count rarely changes by from one stage to the next.
 fn trim<T>(v: &mut Vec<T>) {
     let len = v.len();
-    if v.capacity() > len + len / 8 {
-        v.shrink_to(len + len / 16);
+    if v.capacity() > len + len / 32 {
+        v.shrink_to(len + len / 64);
     }
 }
 
@@ -327,11 +329,12 @@ pub struct NeighbourList<const D: usize> {
     searches: u64,
 }
 
-/// The inputs of the last cell search, from which it can be redone exactly.
+/// The inputs of the last cell search, from which it can be redone exactly: borrowed from the
+/// list to be written, owned when read back.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LastSearch<const D: usize> {
+pub struct LastSearch<'a, const D: usize> {
     /// Positions searched (mirror-wall ghosts included).
-    pub x: Vec<Vector<D>>,
+    pub x: Cow<'a, [Vector<D>]>,
     /// The search radius (the candidates reach (1 + SKIN) times it).
     pub radius: f64,
     /// Particles below this index were fluid.
@@ -381,6 +384,12 @@ impl<const D: usize> NeighbourList<D> {
             .enumerate()
             .for_each(|(c, ((rows, pairs), (cand, link)))| {
                 rows.clear();
+                // A first fill reserves for every candidate and is trimmed after, instead of
+                // growing by doubling: the blocks that doubling leaves behind fragment the heap
+                // (at a million particles the resident peak varied by 30 MB between runs).
+                if rows.entries.capacity() == 0 {
+                    rows.entries.reserve_exact(cand.entries.len());
+                }
                 let mut own = 0;
                 for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
                     let xi = x[i];
@@ -389,8 +398,8 @@ impl<const D: usize> NeighbourList<D> {
                         cand.wall[k] as usize,
                         cand.start[k + 1] as usize,
                     );
-                    for e in from..to {
-                        let j = cand.entries[e];
+                    let row = cand.entries[from..to].iter().zip(&mut link[from..to]);
+                    for (e, (&j, link)) in (from..).zip(row) {
                         let ju = j as usize;
                         let rij = domain.minimum_image(xi - x[ju]);
                         let d2 = rij.norm_squared();
@@ -411,11 +420,11 @@ impl<const D: usize> NeighbourList<D> {
                         }
                         if i < fluid {
                             nb.slot = if ju > i {
-                                link[e] = own;
+                                *link = own;
                                 own += 1;
                                 own - 1
                             } else {
-                                link[e]
+                                *link
                             };
                         }
                         rows.entries.push(nb);
@@ -538,7 +547,7 @@ impl<const D: usize> NeighbourList<D> {
             .enumerate()
             .for_each(|(c, (out, chunk))| {
                 out.clear();
-                out.reserve(self.pairs[c] + self.pairs[c] / 16);
+                out.reserve(self.pairs[c] + self.pairs[c] / 64);
                 for (i, row) in chunk.fluid_rows(c, fluid) {
                     for nb in &chunk.entries[row] {
                         if nb.j as usize > i {
@@ -574,10 +583,10 @@ impl<const D: usize> NeighbourList<D> {
     /// [`NeighbourList::forget_candidates`]): the search is deterministic, so redoing it from
     /// this ([`NeighbourList::restore_search`]) gives the same candidates, row order and cell
     /// order, which a restarted run needs to continue bit for bit.
-    pub fn last_search(&self) -> Option<LastSearch<D>> {
+    pub fn last_search(&self) -> Option<LastSearch<'_, D>> {
         let c = &self.candidates;
         (!c.x.is_empty()).then(|| LastSearch {
-            x: c.x.clone(),
+            x: Cow::Borrowed(&c.x),
             radius: c.radius,
             fluid: c.fluid,
             searches: self.searches,
@@ -585,7 +594,7 @@ impl<const D: usize> NeighbourList<D> {
     }
 
     /// Redoes the cell search recorded in `last` (see [`NeighbourList::last_search`]).
-    pub fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>) {
+    pub fn restore_search(&mut self, last: &LastSearch<'_, D>, domain: &Domain<D>) {
         self.search(&last.x, domain, last.radius, last.fluid);
         self.searches = last.searches;
     }

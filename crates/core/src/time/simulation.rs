@@ -14,6 +14,7 @@ use crate::time::step_size::{StepChoice, StepLimit, TimeStepControl};
 use crate::transport::TransportVelocity;
 use crate::{Domain, Vector};
 use rayon::prelude::*;
+use std::borrow::Cow;
 
 /// The scheme and its scratch space, seen through the operations a simulation needs.
 pub trait Engine<const D: usize>: Send + Sync {
@@ -30,7 +31,7 @@ pub trait Engine<const D: usize>: Send + Sync {
     /// Scratch space of the last evaluation (neighbours, fields).
     fn workspace(&self) -> &Workspace<D>;
     /// Redoes a recorded neighbour search (restart; NeighbourList::restore_search).
-    fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>);
+    fn restore_search(&mut self, last: &LastSearch<'_, D>, domain: &Domain<D>);
     /// Whether the particles carry a mass fraction (two fluids).
     fn mixture(&self) -> bool;
     /// Pressure p(ρ, Y) (Y ignored by a single fluid).
@@ -93,7 +94,7 @@ where
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
     }
-    fn restore_search(&mut self, last: &LastSearch<D>, domain: &Domain<D>) {
+    fn restore_search(&mut self, last: &LastSearch<'_, D>, domain: &Domain<D>) {
         self.workspace.neighbours.restore_search(last, domain);
     }
     fn mixture(&self) -> bool {
@@ -177,10 +178,12 @@ const REORDER_INTERVAL: u64 = 16;
 /// same case ([`Simulation::restore`]), it continues bit for bit as the one it was taken from
 /// (at the same thread count). The conserved state is rebuilt from the particles at every step,
 /// so the particles (in memory order, which fixes the order of every sum) carry all of it.
+/// Taken from a simulation it borrows (writing it costs no copy of the particles, which at a
+/// million particles was the run's peak memory); read from a file it owns.
 #[derive(Clone, Debug)]
-pub struct Checkpoint<const D: usize> {
+pub struct Checkpoint<'a, const D: usize> {
     /// The particles in memory order (not id order).
-    pub particles: Particles<D>,
+    pub particles: Cow<'a, Particles<D>>,
     /// Simulated time.
     pub time: f64,
     /// Completed steps.
@@ -190,7 +193,21 @@ pub struct Checkpoint<const D: usize> {
     /// Counters: wall bounces, evaluations, pair evaluations.
     pub counters: [u64; 3],
     /// The neighbour search the candidate lists came from.
-    pub search: Option<LastSearch<D>>,
+    pub search: Option<LastSearch<'a, D>>,
+}
+
+impl<const D: usize> Checkpoint<'_, D> {
+    /// The same checkpoint, owning what it borrowed.
+    pub fn into_owned(self) -> Checkpoint<'static, D> {
+        Checkpoint {
+            particles: Cow::Owned(self.particles.into_owned()),
+            search: self.search.map(|s| LastSearch {
+                x: Cow::Owned(s.x.into_owned()),
+                ..s
+            }),
+            ..self
+        }
+    }
 }
 
 /// A simulation in dimension `D`.
@@ -352,9 +369,9 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The state to continue from later ([`Checkpoint`]).
-    pub fn checkpoint(&self) -> Checkpoint<D> {
+    pub fn checkpoint(&self) -> Checkpoint<'_, D> {
         Checkpoint {
-            particles: self.particles.clone(),
+            particles: Cow::Borrowed(&self.particles),
             time: self.time,
             step: self.step,
             dt_rho: self.dt_rho,
@@ -365,7 +382,7 @@ impl<const D: usize> Simulation<D> {
 
     /// Continues from `checkpoint`, taken from a simulation of the same case: fails, changing
     /// nothing, if its particles are not this case's (count, kinds and ids).
-    pub fn restore(&mut self, checkpoint: Checkpoint<D>) -> Result<(), String> {
+    pub fn restore(&mut self, checkpoint: Checkpoint<'_, D>) -> Result<(), String> {
         let (mine, theirs) = (&self.particles, &checkpoint.particles);
         let mut ids = (mine.id.clone(), theirs.id.clone());
         ids.0.sort_unstable();
@@ -382,7 +399,7 @@ impl<const D: usize> Simulation<D> {
                 mine.fluid_count()
             ));
         }
-        self.particles = checkpoint.particles;
+        self.particles = checkpoint.particles.into_owned();
         (self.time, self.step, self.dt_rho) = (checkpoint.time, checkpoint.step, checkpoint.dt_rho);
         [self.wall_bounces, self.evaluations, self.pair_evaluations] = checkpoint.counters;
         self.last = None;

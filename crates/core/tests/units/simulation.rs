@@ -49,7 +49,7 @@ fn a_restored_run_continues_bit_for_bit() {
         let keys: Vec<&str> = resolution.iter().chain(scheme).copied().collect();
         let mut whole = build(text, &keys);
         steps(&mut whole, 21);
-        let checkpoint = whole.checkpoint();
+        let checkpoint = whole.checkpoint().into_owned();
         assert!(checkpoint.search.is_some());
         steps(&mut whole, 30);
         let mut resumed = build(text, &keys);
