@@ -881,8 +881,8 @@ fn a_resumed_run_is_bit_identical_to_the_whole_run() {
     assert!(stderr.contains("already reached time.end"), "{stderr}");
 }
 
-/// A run stopped between outputs (SIGTERM) resumes from that state and ends as the whole run
-/// does; periodic checkpoints (`--checkpoint-every`) change nothing in the numbers.
+/// A run stopped between outputs (SIGTERM, SIGINT, SIGHUP) resumes from that state and ends as
+/// the whole run does; periodic checkpoints (`--checkpoint-every`) change nothing in the numbers.
 #[test]
 fn a_run_stopped_between_outputs_resumes_bit_for_bit() {
     let long = GOOD
@@ -890,37 +890,40 @@ fn a_run_stopped_between_outputs_resumes_bit_for_bit() {
         .replace("output_interval = 0.01", "output_interval = 5.0");
     let (whole, _, whole_out) = run_text("stop-whole", &long, &["--threads", "1"]);
     assert!(whole.status.success());
-    let dir = scratch("stop-part");
-    let case = dir.join("case.toml");
-    std::fs::write(&case, &long).unwrap();
-    let out = dir.join("out");
-    let extra = ["--threads", "1", "--checkpoint-every", "1e-9"];
-    let stopped = run_and_signal(&case, &out, &extra, "TERM", 200);
-    let h5 = out.join("tiny.h5");
-    let stderr = String::from_utf8_lossy(&stopped.stderr);
-    // With a checkpoint every step the run takes about 2 s here; the signal comes at 0.2 s.
-    assert_eq!(stopped.status.code(), Some(130), "{stderr}");
-    let (code, stderr) =
-        sphale_code(&["resume", h5.to_str().unwrap(), "--quiet", "--threads", "1"]);
-    assert_eq!(code, Some(0), "{stderr}");
-    let (a, b) = (
-        hdf5::File::open(whole_out.join("tiny.h5")).unwrap(),
-        hdf5::File::open(&h5).unwrap(),
-    );
-    let last = |f: &hdf5::File| {
-        let names = f.group("output").unwrap().member_names().unwrap();
-        f.group(&format!("output/{}", names.last().unwrap()))
-            .unwrap()
-    };
-    let (ga, gb) = (last(&a), last(&b));
-    let t = |g: &hdf5::Group| g.attr("time").unwrap().read_scalar::<f64>().unwrap();
-    assert_eq!(t(&ga), 10.0);
-    assert_eq!(t(&gb), 10.0);
-    for field in ["x", "v", "rho", "omega"] {
-        assert!(
-            read_f64(&ga, field) == read_f64(&gb, field),
-            "{field} differs"
+    // Ctrl-C, kill and a closed terminal each checkpoint the state they stop at.
+    for signal in ["TERM", "INT", "HUP"] {
+        let dir = scratch(&format!("stop-part-{signal}"));
+        let case = dir.join("case.toml");
+        std::fs::write(&case, &long).unwrap();
+        let out = dir.join("out");
+        let extra = ["--threads", "1", "--checkpoint-every", "1e-9"];
+        let stopped = run_and_signal(&case, &out, &extra, signal, 200);
+        let h5 = out.join("tiny.h5");
+        let stderr = String::from_utf8_lossy(&stopped.stderr);
+        // With a checkpoint every step the run takes about 2 s here; the signal comes at 0.2 s.
+        assert_eq!(stopped.status.code(), Some(130), "{signal}: {stderr}");
+        let (code, stderr) =
+            sphale_code(&["resume", h5.to_str().unwrap(), "--quiet", "--threads", "1"]);
+        assert_eq!(code, Some(0), "{signal}: {stderr}");
+        let (a, b) = (
+            hdf5::File::open(whole_out.join("tiny.h5")).unwrap(),
+            hdf5::File::open(&h5).unwrap(),
         );
+        let last = |f: &hdf5::File| {
+            let names = f.group("output").unwrap().member_names().unwrap();
+            f.group(&format!("output/{}", names.last().unwrap()))
+                .unwrap()
+        };
+        let (ga, gb) = (last(&a), last(&b));
+        let t = |g: &hdf5::Group| g.attr("time").unwrap().read_scalar::<f64>().unwrap();
+        assert_eq!(t(&ga), 10.0);
+        assert_eq!(t(&gb), 10.0, "{signal}");
+        for field in ["x", "v", "rho", "omega"] {
+            assert!(
+                read_f64(&ga, field) == read_f64(&gb, field),
+                "{signal}: {field} differs"
+            );
+        }
     }
 }
 

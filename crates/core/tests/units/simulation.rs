@@ -29,9 +29,15 @@ fn a_restored_run_continues_bit_for_bit() {
     let tank = ["resolution.dx=0.03"];
     let mirror = ["resolution.dx=0.05"];
     let two = ["resolution.dx=0.05"];
-    let runs: [(&str, &[&str], &[&str]); 6] = [
+    let runs: [(&str, &[&str], &[&str]); 8] = [
         (TANK, &tank, &["time.integrator=\"euler\""]),
         (TANK, &tank, &["time.integrator=\"ssp_rk2\""]),
+        (TANK, &tank, &["time.integrator=\"ssp_rk3\""]),
+        (
+            TANK,
+            &tank,
+            &["scheme.flux=\"hllc\"", "time.integrator=\"euler\""],
+        ),
         (
             TANK,
             &tank,
