@@ -6,7 +6,7 @@
     python3 scripts/bench.py --quick --full dam_break_pysph   # ... but the whole dam-break ladder
     python3 scripts/bench.py --cases taylor_green,dam_break_pysph --no-peer
     python3 scripts/bench.py --plot-only           # redraw from OUT/bench.csv
-    python3 scripts/bench.py --scaling             # cost per particle-step and memory, 7k–1M
+    python3 scripts/bench.py --scaling             # cost per particle-step and memory, 7k–1M, 2D and 3D
 
 Every point is one run in its own process (so its peak memory is its own), timed around the
 stepping alone: particles, steps, right-hand-side evaluations, wall seconds, particle-steps/s,
@@ -29,10 +29,12 @@ scheme there, and `dam_break_2d` with WCSPH; the same error measures are taken f
 Output in OUT (default target/bench): bench.csv, bench.md (the table) and one log-log PNG of
 error against wall time per case. The machine is shared: quote ratios from one run.
 
---scaling times PySPH's dam-break scene at 6.8k, 24k, 0.2M and 1M particles on 1 and 2 threads:
-after two warm-up steps, 20 steps of each scheme; it writes scaling.csv and scaling.md with the
-cost per particle-step, the neighbour searches among those steps and the peak resident memory
-of the process (the Python interpreter and numpy included, about 40 MB).
+--scaling times PySPH's dam-break scene at 6.8k, 24k, 0.2M and 1M particles and the 3D SPHERIC
+dam break (cases/dam_break_3d_obstacle.toml) at 24k, 83k, 0.2M and 1M particles, on 1 and 2
+threads: after two warm-up steps, 20 steps of each scheme; it writes scaling.csv and scaling.md
+with the cost per particle-step and per pair interaction, the neighbour searches among those
+steps and the peak resident memory of the process (the Python interpreter and numpy included,
+about 40 MB). `--dimensions 2` or `3` runs one of the two.
 """
 
 import argparse
@@ -64,11 +66,14 @@ LADDER = {
 TRIXI_REF = ROOT / "docs" / "validation" / "data" / "trixiparticles_wcsph_400_dambreak2d.csv"
 # The tank impact's front is compared up to here (the front reaches the wall at T ≈ 2.36).
 TANK_T_END = 2.3
-# Δx of the scaling runs on PySPH's scene (fluid particles 2 m² / Δx², walls besides).
-SCALING_DX = [0.02, 0.01, 0.0031, 0.0014]
+# Δx of the scaling runs: 2D on PySPH's scene (fluid particles 2 m² / Δx², walls besides),
+# 3D on the SPHERIC dam break (24k, 83k, 0.2M and 1M particles with its walls).
+SCALING_DX = {2: ("dam_break_pysph", [0.02, 0.01, 0.0031, 0.0014]),
+              3: ("dam_break_3d_obstacle", [0.0417, 0.0275, 0.0205, 0.012])}
 SCALING_STEPS = 20
-SCALING_FIELDS = ["scheme", "threads", "particles", "steps", "searches", "wall_s",
-                  "ns_per_particle_step", "peak_rss_mb", "bytes_per_particle"]
+SCALING_FIELDS = ["dimension", "scheme", "threads", "particles", "steps", "searches", "wall_s",
+                  "ns_per_particle_step", "pairs_per_s", "ns_per_pair", "peak_rss_mb",
+                  "bytes_per_particle"]
 FIELDS = [
     "case", "code", "scheme", "resolution", "particles", "steps", "evaluations",
     "wall_s", "particle_steps_per_s", "particle_evals_per_s", "pairs_per_s",
@@ -119,7 +124,7 @@ def sphale_case(name, flux, res):
         width = 12 * dx  # the periodic strip holds 3 kernel supports
         over.update({"resolution.dx": dx, "domain.max": [2.0, width], "fluid.0.max": [2.0, width],
                      "fluid.0.region.0.max": [0.0, width]})
-    elif name == "dam_break_pysph":
+    elif name in ("dam_break_pysph", "dam_break_3d_obstacle"):
         over["resolution.dx"] = res
     elif name == "dam_break_tank":
         over["resolution.dx"] = 0.6 / res
@@ -166,21 +171,23 @@ def run_sphale(name, flux, res, threads):
                 pair_evaluations=sim.pair_evaluations, wall_s=wall, error=error)
 
 
-def run_scaling(flux, dx, threads):
+def run_scaling(dimension, flux, dx, threads):
     import sphale
 
-    sim = sphale.Simulation(sphale_case("dam_break_pysph", flux, dx), threads=threads)
+    sim = sphale.Simulation(sphale_case(SCALING_DX[dimension][0], flux, dx), threads=threads)
     n = len(sim)
     for _ in range(2):
         sim.step()
-    searches = sim.neighbour_searches
+    searches, pairs = sim.neighbour_searches, sim.pair_evaluations
     start = time.perf_counter()
     for _ in range(SCALING_STEPS):
         sim.step()
     wall = time.perf_counter() - start
+    pairs = sim.pair_evaluations - pairs
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
     return dict(particles=n, steps=SCALING_STEPS, searches=sim.neighbour_searches - searches,
                 wall_s=wall, ns_per_particle_step=1e9 * wall / (n * SCALING_STEPS),
+                pairs_per_s=pairs / wall, ns_per_pair=1e9 * wall / pairs,
                 peak_rss_mb=rss / 2**20, bytes_per_particle=rss / n)
 
 
@@ -188,7 +195,7 @@ def point(spec):
     """One point, run in this (child) process; returns its row."""
     name, code, scheme, res, threads = (spec[k] for k in ("case", "code", "scheme", "resolution", "threads"))
     if name == "scaling":
-        return run_scaling(scheme, res, threads)
+        return run_scaling(spec["dimension"], scheme, res, threads)
     if code == "sphale":
         out = run_sphale(name, scheme, res, threads)
     else:
@@ -263,16 +270,16 @@ def child(spec):
     return json.loads(line[0][6:])
 
 
-def scaling(out, header):
+def scaling(out, header, dimensions):
     rows = []
-    for flux in FLUXES:
-        for dx in SCALING_DX:
+    for dim, flux in ((d, f) for d in dimensions for f in FLUXES):
+        for dx in SCALING_DX[dim][1]:
             for threads in (1, 2):
                 r = child(dict(case="scaling", code="sphale", scheme=flux, resolution=dx,
-                               threads=threads))
+                               threads=threads, dimension=dim))
                 if r is None:
                     continue
-                r = {"scheme": flux, "threads": threads, **r}
+                r = {"dimension": dim, "scheme": flux, "threads": threads, **r}
                 rows.append(r)
                 print(" ".join(f"{k}={fmt(r[k])}" for k in SCALING_FIELDS), flush=True)
     with open(out / "scaling.csv", "w", newline="") as f:
@@ -347,6 +354,7 @@ def main():
     p.add_argument("--out", type=Path, default=ROOT / "target" / "bench")
     p.add_argument("--plot-only", action="store_true")
     p.add_argument("--scaling", action="store_true", help="cost per particle-step and memory, 7k to 1M particles")
+    p.add_argument("--dimensions", default="2,3", help="with --scaling: 2, 3 or 2,3 (default)")
     p.add_argument("--point", help=argparse.SUPPRESS)
     a = p.parse_args()
     if a.point:
@@ -360,7 +368,10 @@ def main():
         plot(rows, a.out)
         return
     if a.scaling:
-        scaling(a.out, header("1 and 2"))
+        dims = [int(d) for d in a.dimensions.split(",") if d]
+        if any(d not in SCALING_DX for d in dims):
+            sys.exit(f"error: --dimensions: {a.dimensions!r}; give 2, 3 or 2,3")
+        scaling(a.out, header("1 and 2"), dims)
         return
     cases = [c for c in a.cases.split(",") if c]
     unknown = [c for c in cases if c not in LADDER]

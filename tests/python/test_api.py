@@ -4,6 +4,7 @@ import gc
 import os
 import signal
 import subprocess
+import sys
 import threading
 import tomllib
 from pathlib import Path
@@ -499,3 +500,32 @@ def test_internal_errors_derive_from_exception():
     # A panic becomes sphale.InternalError, which `except Exception` catches (pyo3's own
     # PanicException derives from BaseException).
     assert issubclass(sphale.InternalError, RuntimeError)
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_paraview_reads_every_dataset_the_sidecar_names(dimension, tmp_path):
+    """The XDMF sidecar of a 2D and of a 3D run references only datasets that exist, with the
+    declared shapes and types (scripts/check_xdmf.py reads each); the 3D plot script runs on it."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from check_xdmf import check
+
+    if dimension == 2:
+        case, extra = SHOCK_TUBE, [f"--set={k}={v}".replace(" ", "") for k, v in COARSE.items()]
+        extra += ["--set=time.end=0.01", "--set=time.output_interval=0.005"]
+    else:
+        case = ROOT / "cases" / "dam_break_3d_obstacle.toml"
+        extra = ["--set=resolution.dx=0.11", "--set=time.end=0.03", "--set=time.output_interval=0.01"]
+    subprocess.run([sphale_binary(), "run", case, "--out", tmp_path, "--threads", "1", "--quiet", *extra],
+                   check=True, capture_output=True)
+    xdmf = next(tmp_path.glob("*.xdmf"))
+    assert check(xdmf) == []
+    # A sidecar that names a dataset the file lacks is caught.
+    broken = tmp_path / "broken.xdmf"
+    broken.write_text(xdmf.read_text().replace("/output/000001/rho", "/output/000001/nothing"))
+    assert any("has no /output/000001/nothing" in p for p in check(broken))
+    if dimension == 3:
+        plots = tmp_path / "plots"
+        subprocess.run([sys.executable, ROOT / "scripts" / "plot_dam_break_3d.py", tmp_path, "--out", plots],
+                       check=True, capture_output=True)
+        assert {"heights.png", "pressures.png", "sections.png", "plan.png", "measures.md"} <= {
+            p.name for p in plots.iterdir()}
