@@ -30,11 +30,12 @@ Output in OUT (default target/bench): bench.csv, bench.md (the table) and one lo
 error against wall time per case. The machine is shared: quote ratios from one run.
 
 --scaling times PySPH's dam-break scene at 6.8k, 24k, 0.2M and 1M particles and the 3D SPHERIC
-dam break (cases/dam_break_3d_obstacle.toml) at 24k, 83k, 0.2M and 1M particles, on 1 and 2
+dam break (cases/dam_break_3d_obstacle.toml) at 32k, 83k, 0.22M and 1.05M particles, on 1 and 2
 threads: after two warm-up steps, 20 steps of each scheme; it writes scaling.csv and scaling.md
 with the cost per particle-step and per pair interaction, the neighbour searches among those
 steps and the peak resident memory of the process (the Python interpreter and numpy included,
-about 40 MB). `--dimensions 2` or `3` runs one of the two.
+about 40 MB). `--dimensions 2` or `3` runs one of the two; `--quick` the two smallest sizes
+of each (2D 6.8k and 24k, 3D 32k and 83k particles: a few minutes).
 """
 
 import argparse
@@ -67,9 +68,9 @@ TRIXI_REF = ROOT / "docs" / "validation" / "data" / "trixiparticles_wcsph_400_da
 # The tank impact's front is compared up to here (the front reaches the wall at T ≈ 2.36).
 TANK_T_END = 2.3
 # Δx of the scaling runs: 2D on PySPH's scene (fluid particles 2 m² / Δx², walls besides),
-# 3D on the SPHERIC dam break (24k, 83k, 0.2M and 1M particles with its walls).
+# 3D on the SPHERIC dam break (32k, 83k, 0.22M and 1.05M particles with its walls).
 SCALING_DX = {2: ("dam_break_pysph", [0.02, 0.01, 0.0031, 0.0014]),
-              3: ("dam_break_3d_obstacle", [0.0417, 0.0275, 0.0205, 0.012])}
+              3: ("dam_break_3d_obstacle", [0.042, 0.0275, 0.0185, 0.01])}
 SCALING_STEPS = 20
 SCALING_FIELDS = ["dimension", "scheme", "threads", "particles", "steps", "searches", "wall_s",
                   "ns_per_particle_step", "pairs_per_s", "ns_per_pair", "peak_rss_mb",
@@ -270,10 +271,10 @@ def child(spec):
     return json.loads(line[0][6:])
 
 
-def scaling(out, header, dimensions):
+def scaling(out, header, dimensions, sizes):
     rows = []
     for dim, flux in ((d, f) for d in dimensions for f in FLUXES):
-        for dx in SCALING_DX[dim][1]:
+        for dx in SCALING_DX[dim][1][:sizes]:
             for threads in (1, 2):
                 r = child(dict(case="scaling", code="sphale", scheme=flux, resolution=dx,
                                threads=threads, dimension=dim))
@@ -371,7 +372,7 @@ def main():
         dims = [int(d) for d in a.dimensions.split(",") if d]
         if any(d not in SCALING_DX for d in dims):
             sys.exit(f"error: --dimensions: {a.dimensions!r}; give 2, 3 or 2,3")
-        scaling(a.out, header("1 and 2"), dims)
+        scaling(a.out, header("1 and 2"), dims, 2 if a.quick else None)
         return
     cases = [c for c in a.cases.split(",") if c]
     unknown = [c for c in cases if c not in LADDER]

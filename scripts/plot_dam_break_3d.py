@@ -17,9 +17,11 @@ run is labelled by its folder name. Written to --out (default: the first RUN_DIR
 Measures, over 0 ≤ t ≤ --until (2 s, the goals' window), the same as tests/dam_break_3d.rs:
   arrival   first time h > 0.02 m at H1–H3 (H4 stands in the reservoir)
   mean |Δh| mean over the experiment's samples of |h − h_exp|, the run's height interpolated
-            linearly; h is the highest particle centre within h_SPH of the gauge's vertical
-            line plus Δx/2 (the top of that particle), 0 where the line is dry
+            linearly; h is the monitor's height (where the particles' kernel-weighted volume
+            on the gauge's vertical line is ½, docs/cases.md), 0 where the line is dry
   impact    first time p > 1000 Pa (0.19 ρgH) at P1–P4; peak = the largest value
+  walls     the deepest any fluid particle of an output sits inside the box or beyond the tank
+  mass      relative change of the monitor's total mass over the run
 """
 import argparse
 import csv
@@ -42,6 +44,9 @@ GAUGES = [("H1", 0.496, "h_x0.496"), ("H2", 0.992, "h_x0.992"), ("H3", 1.488, "h
 SENSORS = [f"P{k}" for k in range(1, 9)]
 WET = 0.02  # m: a gauge is wet above this
 IMPACT = 1000.0  # Pa: a sensor is hit above this
+# The tank's inside (open top) and the box, for the check that no particle got through a wall.
+TANK = (np.array([0.0, 0.0, 0.0]), np.array([3.22, 1.0, np.inf]))
+BOX = (np.array([0.6635, 0.295, 0.0]), np.array([0.8245, 0.698, 0.161]))
 SECTION_Y = 0.471
 TIMES = [0.2, 0.4, 0.6, 1.0, 1.5, 2.0]
 
@@ -67,10 +72,23 @@ class Run:
         m = read_csv(next(self.folder.glob("*.monitor.csv")))
         self.t = m["time"]
         # Dry lines are NaN in the monitor: no water there, height 0.
-        self.h = [np.where(np.isnan(m[f"height_{k}"]), 0.0, m[f"height_{k}"] + 0.5 * self.dx)
-                  for k in range(len(GAUGES))]
+        self.h = [np.nan_to_num(m[f"height_{k}"], nan=0.0) for k in range(len(GAUGES))]
         self.p = [m[f"wall_p_{k}"] for k in range(len(SENSORS))]
         self.mass = m["mass"]
+
+    def leak(self):
+        """(depth [m], time) of the fluid particle deepest inside the box or beyond the tank's
+        walls over all outputs; depth 0 where none ever was."""
+        worst = (0.0, 0.0)
+        with h5py.File(self.h5, "r") as f:
+            for g in f["output"].values():
+                x = g["x"][:][g["kind"][:] == 0]
+                beyond = np.maximum(TANK[0] - x, x - TANK[1]).max(initial=0.0)
+                inside = np.minimum(x - BOX[0], BOX[1] - x).min(axis=1).max(initial=0.0)
+                depth = max(beyond, inside, 0.0)
+                if depth > worst[0]:
+                    worst = (float(depth), float(g.attrs["time"]))
+        return worst
 
     def frames(self, times):
         """(time, fluid x, fluid |v|) of the outputs nearest `times`."""
@@ -121,6 +139,9 @@ def table(runs, exp, until):
                     if "peak" in r else "—")
             lines.append(f"| {run.label} | {r['probe']} | {when} | {dh} | {peak} |")
         lines.append(f"| {run.label} | mass | relative drift {drift:.1e} to t = {run.t[-1]:.3f} | | |")
+        depth, when = run.leak()
+        lines.append(f"| {run.label} | walls | deepest fluid particle in a wall {depth:.1e} m"
+                     + (f" (t = {when:.2f} s)" if depth > 0 else "") + " over the outputs | | |")
     return "\n".join(lines) + "\n"
 
 

@@ -437,14 +437,15 @@ fn monitor_front_and_height() {
         .map(|v| v.parse().unwrap())
         .collect();
     // The fluid block spans [0, 1]²: its last column of particle centres sits at 1 − Δx/2,
-    // well short of the wall block at x ≥ 1.5, and so does the top row on the line x = 0.5.
+    // well short of the wall block at x ≥ 1.5. The height gauge finds the block's surface,
+    // y = 1, where the particles' volume thins to half, not the top row's centres.
     assert!(
         first[front] < 1.0 && first[front] > 0.9,
         "front {}",
         first[front]
     );
     assert!(
-        first[height] < 1.0 && first[height] > 0.9,
+        (first[height] - 1.0).abs() < 0.025,
         "height {}",
         first[height]
     );

@@ -14,10 +14,13 @@ pub const MAX_PARTICLES: usize = u32::MAX as usize / 2;
 /// the particles in the file, and more than this is a mistake in the interval, not a plan.
 pub const MAX_OUTPUTS: u64 = 100_000;
 
-/// What a fluid particle costs while running, by dimension (2D measured at 1 M particles:
-/// 2.2 kB with the neighbour rows, pair slots, fields and states; 3D has about three times the
-/// neighbours). Used only to refuse a case that cannot fit in the machine's memory.
-const BYTES_PER_PARTICLE: [f64; 2] = [2.3e3, 6.0e3];
+/// What a fluid particle costs while running, its share of the walls included, by dimension.
+/// 2D: 2.2 kB measured at 1 M particles (neighbour rows, pair slots, fields, states). 3D: 7.2 kB
+/// at the start of the SPHERIC dam break at 1 M particles (0.68 M fluid, 80 neighbours each,
+/// docs/performance.md), and the walls' rows grow as the water wets them (×1.7 over its first
+/// 2 s at 83 k particles, where walls are 61 % of the particles): 9 kB. Used only to refuse a
+/// case that cannot fit in the machine's memory.
+const BYTES_PER_PARTICLE: [f64; 2] = [2.3e3, 9.0e3];
 
 struct Checker<'a> {
     case: &'a Case,

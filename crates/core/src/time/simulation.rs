@@ -647,19 +647,79 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Free-surface height on the vertical line (last axis) through the horizontal position
-    /// `at`: the highest fluid particle centre within h of the line (with two fluids, of the
-    /// first material, Y > ½); NaN where the line is dry.
+    /// `at`: the highest point of the line where the particles' kernel-weighted volume
+    /// φ(z) = Σ_j ω_j W(|x − x_j|, h) over the water and the walls is ½, the level where the
+    /// water thins to half. A wave gauge does not see spray: a lone particle above the water
+    /// reaches φ ≈ 0.14 and does not count (the highest particle centre, read before, stood
+    /// 2–3 Δx above the experiment's level in the 3D dam break). The walls count so that a film
+    /// on a floor reads its thickness and a dry floor about 0. With two fluids the water is the
+    /// first material (Y > ½). NaN where no water is within 2h of the line.
     pub fn surface_height(&self, at: &[f64]) -> f64 {
         let p = &self.particles;
         let h = self.engine.smoothing_length();
-        let top = (0..p.fluid_count())
+        let support = 2.0 * h;
+        let fluid = p.fluid_count();
+        let mut base = Vector::<D>::zeros();
+        for (b, a) in base.iter_mut().zip(at) {
+            *b = *a;
+        }
+        // The particles within the support of the line, in index order (a deterministic sum).
+        let near: Vec<(usize, Vector<D>)> = (0..p.len())
             .into_par_iter()
-            .filter(|&i| p.mass_fraction(i) > 0.5)
-            .map(|i| p.x[i])
-            .filter(|x| (0..D - 1).map(|a| (x[a] - at[a]).powi(2)).sum::<f64>() < h * h)
-            .map(|x| x[D - 1])
-            .reduce(|| f64::NEG_INFINITY, f64::max);
-        if top.is_finite() { top } else { f64::NAN }
+            .filter(|&i| i >= fluid || p.mass_fraction(i) > 0.5)
+            .filter_map(|i| {
+                // Offsets across the line by the minimum image, heights as they are.
+                let mut d = self.domain.minimum_image(p.x[i] - base);
+                d[D - 1] = p.x[i][D - 1];
+                let across: f64 = (0..D - 1).map(|a| d[a] * d[a]).sum();
+                (across < support * support).then_some((i, d))
+            })
+            .collect();
+        let water = near
+            .iter()
+            .filter(|(i, _)| *i < fluid)
+            .map(|(_, d)| d[D - 1]);
+        let (low, top) = water.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+            (lo.min(z), hi.max(z))
+        });
+        if top == f64::NEG_INFINITY {
+            return f64::NAN;
+        }
+        let phi = |z: f64| -> f64 {
+            near.iter()
+                .map(|(i, d)| {
+                    let mut r = *d;
+                    r[D - 1] -= z;
+                    let r = r.norm();
+                    if r < support {
+                        p.omega[*i] * self.engine.kernel_value(r)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum()
+        };
+        // Down from above the highest water particle (φ = 0 there) in steps of h/8 to the first
+        // φ ≥ ½, then bisection to 10⁻⁶ h.
+        let step = h / 8.0;
+        let mut above = top + support;
+        let mut below = above - step;
+        while phi(below) < 0.5 {
+            if below < low - support {
+                return f64::NAN;
+            }
+            above = below;
+            below -= step;
+        }
+        while above - below > 1e-6 * h {
+            let mid = 0.5 * (above + below);
+            if phi(mid) < 0.5 {
+                above = mid
+            } else {
+                below = mid
+            }
+        }
+        0.5 * (above + below)
     }
 
     /// Number of neighbours of each particle at the last evaluation.
