@@ -145,41 +145,38 @@ def table(runs, exp, until):
     return "\n".join(lines) + "\n"
 
 
-def plot_series(runs, exp, until, out):
-    t_max = min(until, max(r.t[-1] for r in runs)) if until else max(r.t[-1] for r in runs)
+def plot_panels(runs, exp, t_max, panels, shape, figsize, ylabel, lw, path):
+    """One panel per probe: the experiment's column against each run's series.
+    `panels` lists (title, experiment column, series of a run)."""
     window = exp["t"] <= t_max
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
-    for ax, (k, (name, x, column)) in zip(axes.flat, enumerate(GAUGES)):
-        ax.plot(exp["t"][window], exp[column][window], "k-", lw=1, label="experiment")
+    fig, axes = plt.subplots(*shape, figsize=figsize, sharex=True)
+    # Column-major, so that the face sensors fill the first column and the top ones the second.
+    for ax, (title, column, series) in zip(axes.T.flat, panels):
+        ax.plot(exp["t"][window], exp[column][window], "k-", lw=lw, label="experiment")
         for run in runs:
             w = run.t <= t_max
-            ax.plot(run.t[w], run.h[k][w], lw=1, label=run.label)
-        ax.set_title(f"{name}, x = {x} m", fontsize=10)
-        ax.set_ylabel("h [m]")
-        ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("t [s]")
-    axes.flat[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "heights.png", dpi=120)
-    plt.close(fig)
-
-    fig, axes = plt.subplots(4, 2, figsize=(11, 10), sharex=True)
-    for k, name in enumerate(SENSORS):
-        ax = axes[k % 4, k // 4]
-        ax.plot(exp["t"][window], exp[f"p{k + 1}"][window], "k-", lw=0.8, label="experiment")
-        for run in runs:
-            w = run.t <= t_max
-            ax.plot(run.t[w], run.p[k][w], lw=0.8, label=run.label)
-        ax.set_title(f"{name} ({'face' if k < 4 else 'top'})", fontsize=10)
-        ax.set_ylabel("p [Pa]")
+            ax.plot(run.t[w], series(run)[w], lw=lw, label=run.label)
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "pressures.png", dpi=120)
+    fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot_series(runs, exp, until, out):
+    t_max = min(until, max(r.t[-1] for r in runs)) if until else max(r.t[-1] for r in runs)
+    heights = [(f"{name}, x = {x} m", column, lambda run, k=k: run.h[k])
+               for k, (name, x, column) in enumerate(GAUGES)]
+    # The 2 × 2 grid filled row by row: H1 H2 / H3 H4.
+    heights = [heights[k] for k in (0, 2, 1, 3)]
+    plot_panels(runs, exp, t_max, heights, (2, 2), (10, 6.5), "h [m]", 1, out / "heights.png")
+    pressures = [(f"{name} ({'face' if k < 4 else 'top'})", f"p{k + 1}", lambda run, k=k: run.p[k])
+                 for k, name in enumerate(SENSORS)]
+    plot_panels(runs, exp, t_max, pressures, (4, 2), (11, 10), "p [Pa]", 0.8, out / "pressures.png")
 
 
 def box_outline(ax, axes_idx):

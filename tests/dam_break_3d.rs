@@ -206,8 +206,8 @@ fn the_first_third_of_a_second_follows_the_experiment() {
     }
 }
 
-/// The goals of docs/validation/dam_break_3d.md (CASES §8) with the case file as it is
-/// (H/Δx = 20) over 0–2 s, both fluxes: at H1–H3 the wave's arrival (h > 0.02 m) within 0.05 s of
+/// The goals of docs/validation/dam_break_3d.md (Kleefsman et al. 2005's gauges and sensors)
+/// with the case file as it is (H/Δx = 20) over 0–2 s, both fluxes: at H1–H3 the wave's arrival (h > 0.02 m) within 0.05 s of
 /// the experiment's, at all four gauges the mean |h − h_exp| ≤ 0.02 m; P1's impact (p > 1000 Pa)
 /// within 0.02 s, its peak within 25 %; P2–P4 printed.
 #[test]

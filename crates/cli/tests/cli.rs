@@ -413,12 +413,18 @@ fn bad_mirror_wall_is_refused() {
 #[test]
 fn monitor_front_and_height() {
     let text = format!(
-        "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\nwall_pressure = [[1.5, 0.1]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n"
+        "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\nwall_pressure = [[1.5, 0.1]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n[[fluid]]\nmin = [0.45, 1.45]\nmax = [0.55, 1.55]\n"
     );
+    // One particle of spray at (0.5, 1.5) above the block, on the gauge's line.
     let (output, _, out) = run_text(
         "monitor-front",
         &text,
-        &["--set", "domain.periodic=[false, false]"],
+        &[
+            "--set",
+            "domain.periodic=[false, false]",
+            "--set",
+            "domain.max=[2.0, 2.0]",
+        ],
     );
     assert!(
         output.status.success(),
@@ -438,7 +444,8 @@ fn monitor_front_and_height() {
         .collect();
     // The fluid block spans [0, 1]²: its last column of particle centres sits at 1 − Δx/2,
     // well short of the wall block at x ≥ 1.5. The height gauge finds the block's surface,
-    // y = 1, where the particles' volume thins to half, not the top row's centres.
+    // y = 1, where the particles' volume thins to half: not the top row's centres, and not the
+    // spray particle above it (the highest centre on the line, which the gauge once read).
     assert!(
         first[front] < 1.0 && first[front] > 0.9,
         "front {}",
