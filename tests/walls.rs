@@ -334,6 +334,116 @@ const C0: f64 = 31.32;
 /// their corners (normals found by the code), gravity along the turned vertical and the
 /// particles on the turned lattice with the exact hydrostatic Tait density: mirror walls of
 /// any orientation and their corners must hold the fluid at rest like the upright tank.
+/// A tank of still water, H = 1, H/Δx = 20, with the dam-break cases' scheme (dummy walls, no
+/// β), and with `block` a block standing on its floor, as high and wide as the 3D dam break's
+/// box relative to its water (0.3 H, 0.4 H), the water filling the rest.
+fn still_water(flux: &str, block: bool) -> sphale_core::case::Case {
+    let fluid = if block {
+        [
+            ([0.0, 0.0], [0.8, 1.0]),
+            ([1.2, 0.0], [2.0, 1.0]),
+            ([0.8, 0.3], [1.2, 1.0]),
+        ]
+        .as_slice()
+    } else {
+        [([0.0, 0.0], [2.0, 1.0])].as_slice()
+    };
+    let mut text = format!(
+        r#"
+dimension = 2
+[domain]
+min = [-0.3, -0.3]
+max = [2.3, 1.6]
+[resolution]
+dx = 0.05
+h_over_dx = 1.33
+[eos]
+type = "tait"
+rho0 = 1000.0
+c0 = 44.3
+gamma = 7.0
+[gravity]
+g = [0.0, -9.81]
+[scheme]
+flux = "{flux}"
+transport = "shifting"
+[time]
+end = 1.0
+[[wall]]
+type = "tank"
+min = [0.0, 0.0]
+max = [2.0, 1.5]
+open = ["y_max"]
+"#
+    );
+    for (min, max) in fluid {
+        text += &format!(
+            "[[fluid]]\nmin = {min:?}\nmax = {max:?}\nprofile = {{ type = \"hydrostatic\", surface = 1.0 }}\n"
+        );
+    }
+    if block {
+        text += "[[wall]]\ntype = \"block\"\nmin = [0.8, 0.0]\nmax = [1.2, 0.3]\n";
+    }
+    sphale_core::case::Case::from_text(&text, "<still water>", None, &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The largest fluid speed over a run of `case`, with the simulation at its end.
+fn fastest(case: &sphale_core::case::Case) -> (f64, Simulation<2>) {
+    let mut sim = build_2d(case, 2);
+    let mut v_max = 0.0f64;
+    sim.advance_to(case.spec.time.end, |s, _| {
+        v_max = v_max.max(max_speed(s));
+        true
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    (v_max, sim)
+}
+
+#[test]
+fn a_block_in_still_water_adds_no_motion_and_its_sensors_read_the_hydrostatic_pressure() {
+    for flux in ["gamma", "hllc"] {
+        // Over 3 √(H/g) the open tank's free-surface corners stir the water a little (γ:
+        // 0.038 √(gH)); the block must not add to it. Before the fix γ-SPH-ALE blew up from
+        // the block's top corners (2.8 m/s by t = 3 √(H/g)): the acoustic wall term took each
+        // wall particle's own normal, so beside the block the particles of its top face turned
+        // a vertical motion into a horizontal push.
+        let (plain, _) = fastest(&still_water(flux, false));
+        let (with_block, sim) = fastest(&still_water(flux, true));
+        eprintln!(
+            "still water, {flux}: max |v| / √(gH) {:.2e} without the block, {:.2e} with it, wall bounces {}",
+            plain / G.sqrt(),
+            with_block / G.sqrt(),
+            sim.wall_bounces()
+        );
+        assert!(
+            with_block < 1.2 * plain,
+            "{flux}: max |v| {with_block} against {plain}"
+        );
+        assert_eq!(sim.wall_bounces(), 0, "{flux}: the containment had to act");
+        // The block's two sides, its top, the tank's walls beside it and the floor next to it,
+        // each window (radius 0.1) within its face. The block's right side faces the same way
+        // as the tank's left wall 1.2 behind it, whose load it must not read.
+        let sensors = [
+            [1.2, 0.15],
+            [0.8, 0.15],
+            [1.0, 0.3],
+            [0.0, 0.15],
+            [2.0, 0.15],
+            [0.4, 0.0],
+        ];
+        let points: Vec<Vector<2>> = sensors
+            .iter()
+            .map(|&[x, y]| Vector::<2>::new(x, y))
+            .collect();
+        for ([x, y], p) in sensors.iter().zip(sim.wall_pressure(&points, 0.1)) {
+            let error = (p - RHO0 * G * (1.0 - y)) / (RHO0 * G);
+            eprintln!("  sensor at ({x}, {y}) reads {p:.0} Pa, error / ρ0gH = {error:.4}");
+            assert!(error.abs() < 0.02, "{flux}: sensor at ({x}, {y}) reads {p}");
+        }
+    }
+}
+
 #[test]
 fn a_turned_tank_of_plane_mirror_walls_stays_at_rest() {
     let angle = 30f64.to_radians();

@@ -4,11 +4,11 @@
 //! Why not the fluid pressure next to the wall: in SPH-ALE the wall stops the fluid through the
 //! pair pressure of the mirror-state Riemann problem (crate::boundary::walls),
 //!
-//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n_w, p_floor),
+//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n̂_i, p_floor),
 //!
-//! n_w the wall particle's unit normal into the fluid (−v_i·n_w is i's approach speed),
+//! n̂_i the fluid particle's wall normal (−v_i·n̂_i is i's approach speed),
 //! docs/theory.md (7.6), not only through the fluid's own pressure. Where a stream turns at a
-//! wall, as in a dam-break impact, the acoustic part −ρ_i c_i v_i·n_w of (7.6) carries much of
+//! wall, as in a dam-break impact, the acoustic part −ρ_i c_i v_i·n̂_i of (7.6) carries much of
 //! the load, and the fluid pressure Shepard-averaged at the wall then accounts for about half
 //! of the momentum the wall takes (measured on the tank impact: 380–550 N/m against an incoming
 //! momentum flux of about 1000 N/m), so a point probe reads half the load. The force reading is
@@ -23,8 +23,11 @@
 //! along the wall from s to the point half-way between the pair, and φ a Wendland C2 weight of
 //! radius R on the wall surface normalised to unit integral (a line in 2D, a disc in 3D), so a
 //! uniform load p reads p. Only pairs whose wall particle faces the same way as the sensor's
-//! wall (normals within 25°) count, so a sensor near a corner does not read the other face; its
-//! window then reaches past the corner and reads low by the part of φ beyond it.
+//! wall (normals within 25°) and whose midpoint lies within R of the sensor's wall plane count,
+//! so a sensor near a corner does not read the other face (its window then reaches past the
+//! corner and reads low by the part of φ beyond it), and a sensor on a box facing the water does
+//! not read the tank wall behind it, which faces the same way (in the 3D dam break, P1–P4 read
+//! 1.7–2.5× the experiment once the water had reached the tank's end wall 0.82 m behind them).
 
 use crate::Vector;
 use std::f64::consts::PI;
@@ -80,7 +83,11 @@ pub fn wall_pressure<const D: usize>(
         .filter(|l| l.normal.dot(&n) > SAME_FACE)
         .map(|l| {
             let d = offset(l.at - at);
-            let t = (d - n * d.dot(&n)).norm();
+            let across = d.dot(&n);
+            if across.abs() > radius {
+                return 0.0;
+            }
+            let t = (d - n * across).norm();
             -l.force.dot(&n) * weight::<D>(t, radius)
         })
         .sum()

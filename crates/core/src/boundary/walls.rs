@@ -16,10 +16,13 @@
 //! and the momentum 2 ω_i ω_w p* B_i ∇W_iw with the acoustic solution of the mirror-state
 //! Riemann problem,
 //!
-//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n_w, p_floor),
+//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n̂_i, p_floor),
 //!
-//! n_w the wall particle's unit normal into the fluid (−v_i·n_w is i's approach speed),
-//! docs/theory.md (7.6). At a mirror state this is the exact partial Riemann wall condition
+//! n̂_i the fluid particle's own wall normal, the normalised Σ_w W_iw n_w of its wall
+//! neighbours (−v_i·n̂_i is i's approach speed), docs/theory.md (7.6). Not each wall particle's
+//! n_w: beside a convex edge of a block the particles of the other face are within i's support
+//! too, and their normals turned i's motion along its own face into a push off it; γ-SPH-ALE
+//! then blew up from the corners of a block in still water. At a mirror state this is the exact partial Riemann wall condition
 //! (docs/theory.md §7.3–7.4). It acts on the approach speed along the wall normal only — not
 //! along the pair direction, which would brake tangential flow with an O(1/M) friction — so flow
 //! along the wall is not slowed and γ-SPH-ALE keeps its low-Mach accuracy. Without it, the
@@ -99,16 +102,22 @@ pub struct Block<const D: usize> {
     pub hi: Vector<D>,
     /// Axes along which the block has faces.
     pub solid: [bool; D],
+    /// Per axis, whether the lower and the upper face can meet fluid: not a face lying on a
+    /// closed tank side or on the domain's bound (a box standing on the floor has no bottom).
+    pub wet: [[bool; 2]; D],
 }
 
 impl<const D: usize> Block<D> {
-    /// For a point inside the block: its depth below the nearest face and that face's
-    /// outward unit normal (the way out, and the normal of a wall particle there).
+    /// For a point inside the block: its depth below the nearest wet face and that face's
+    /// outward unit normal (the way out).
     pub fn nearest_face(&self, x: &Vector<D>) -> (f64, Vector<D>) {
         let (mut depth, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
         for a in (0..D).filter(|&a| self.solid[a]) {
-            for (d, sign) in [(x[a] - self.lo[a], -1.0), (self.hi[a] - x[a], 1.0)] {
-                if d < depth {
+            for (d, sign, wet) in [
+                (x[a] - self.lo[a], -1.0, self.wet[a][0]),
+                (self.hi[a] - x[a], 1.0, self.wet[a][1]),
+            ] {
+                if wet && d < depth {
                     depth = d;
                     normal = Vector::<D>::zeros();
                     normal[a] = sign;
@@ -350,7 +359,7 @@ impl<const D: usize> Walls<D> {
                 for nb in nl.wall_neighbours(i) {
                     normal += self.normal[nb.j as usize - first] * nb.w;
                 }
-                normal
+                normal.try_normalize(0.0).unwrap_or(normal)
             }));
     }
 }
@@ -369,7 +378,16 @@ impl<const D: usize> Walls<D> {
     /// mixed particle, weighted by its α).
     #[inline]
     pub fn pressure<E: Material>(&self, f: &Fields<D>, i: usize, w: usize) -> f64 {
-        let approach = -f.v[i].dot(&self.normal[w - self.first]);
+        // Along i's own wall normal, not w's: next to a convex edge of a block the wall
+        // particles of the other face are within i's support too, and their normals turned
+        // i's motion along its own face into a pressure (module notes).
+        let own = f.wall_normal[i];
+        let normal = if own == Vector::<D>::zeros() {
+            self.normal[w - self.first]
+        } else {
+            own
+        };
+        let approach = -f.v[i].dot(&normal);
         let p_wall = if E::MIXTURE {
             let [p1, p2] = f.wall_pressures[w - self.first];
             let alpha = f.alpha[i];

@@ -5,11 +5,11 @@ use super::profiles::{hydrostatic_density, rotating_patch_pressure, taylor_green
 use super::spec::{
     CaseSpec, EosSpec, FluidSpec, FluxKind, GammaVariantKind, GeometricConstantKind,
     IntegratorKind, KernelKind, LimiterKind, MaterialSpec, ProfileSpec, ReconstructionKind,
-    ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind, WallSpec,
+    ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
 };
-use super::wall_lattice::{mirror_planes, surface_planes, wall_particles};
+use super::wall_lattice::{mirror_planes, solid_block, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
-use crate::boundary::walls::{Block, Walls};
+use crate::boundary::walls::Walls;
 use crate::flux::{
     FirstOrder, GammaFlux, GammaVariant, HllcFlux, Minmod, NumericalFlux, Transported, VanLeer,
 };
@@ -451,21 +451,16 @@ fn fill<const D: usize, E: Material>(
         .iter()
         .flat_map(|wall| surface_planes::<D>(wall, support, &centroid))
         .collect();
-    walls.blocks = s
-        .wall
-        .iter()
-        .filter_map(|wall| match wall {
-            WallSpec::Block { min, max, .. } => Some(Block {
-                lo: Vector::<D>::from_column_slice(&min[..D]),
-                hi: Vector::<D>::from_column_slice(&max[..D]),
-                solid: periodic.map(|p| !p),
-            }),
-            _ => None,
-        })
-        .collect();
     walls.reach = support;
     for wall in &s.wall {
-        for w in wall_particles::<D>(wall, s.resolution.dx, layers, periodic) {
+        let block = solid_block::<D>(
+            wall,
+            &s.wall,
+            (&s.domain.min, &s.domain.max),
+            s.resolution.dx,
+            periodic,
+        );
+        for w in wall_particles::<D>(wall, s.resolution.dx, layers, block.as_ref()) {
             let zero = Vector::<D>::zeros();
             // A wall's density and Y are extrapolated from the fluid at every stage.
             particles.push(
@@ -481,6 +476,7 @@ fn fill<const D: usize, E: Material>(
             walls.normal.push(w.normal);
             walls.slip.push(w.slip);
         }
+        walls.blocks.extend(block);
     }
     particles.shrink_to_fit();
     Ok((particles, walls))

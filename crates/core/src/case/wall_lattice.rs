@@ -20,13 +20,13 @@ pub struct WallParticle<const D: usize> {
 
 /// The particles of `wall`, `layers` deep behind its surface, spacing as close to `dx` as the
 /// box allows (the same rule as the fluid blocks, so a fluid block filling a tank's inside
-/// lines up with its walls). Along a `periodic` axis a block spans the whole domain (checked
-/// by the validation), so its two faces there are no surfaces and give no normals.
+/// lines up with its walls). A `[[wall]]` block comes with its box ([`solid_block`]), whose
+/// wet faces give the normals.
 pub fn wall_particles<const D: usize>(
     wall: &WallSpec,
     dx: f64,
     layers: usize,
-    periodic: [bool; D],
+    block: Option<&Block<D>>,
 ) -> Vec<WallParticle<D>> {
     let (min, max, slip) = match wall {
         WallSpec::Tank {
@@ -78,14 +78,25 @@ pub fn wall_particles<const D: usize>(
                 let d = Vector::<D>::from_fn(|a, _| x[a].clamp(lo[a], hi[a]) - x[a]);
                 Some(d / d.norm())
             }
-            // Inside a block: out through its nearest face.
+            // Inside a block: out through its nearest wet face, counted in lattice rows (the
+            // first axis's face where two are equally near, at an edge column).
             WallSpec::Block { .. } => {
-                let block = Block {
-                    lo,
-                    hi,
-                    solid: periodic.map(|p| !p),
-                };
-                Some(block.nearest_face(&x).1)
+                let block = block.expect("a block wall comes with its box");
+                let mut nearest: Option<(i64, Vector<D>)> = None;
+                for a in (0..D).filter(|&a| block.solid[a]) {
+                    for (row, sign, wet) in [
+                        (k[a], -1.0, block.wet[a][0]),
+                        (counts[a] - 1 - k[a], 1.0, block.wet[a][1]),
+                    ] {
+                        if wet && nearest.is_none_or(|(rows, _)| row < rows) {
+                            let mut normal = Vector::<D>::zeros();
+                            normal[a] = sign;
+                            nearest = Some((row, normal));
+                        }
+                    }
+                }
+                // A block with no wet face meets no fluid and needs no particles.
+                nearest.map(|(_, normal)| normal)
             }
             _ => None,
         };
@@ -111,6 +122,51 @@ pub fn wall_particles<const D: usize>(
             a += 1;
         }
     }
+}
+
+/// The box of a `[[wall]]` block (None for other walls) in a domain [`lo`, `hi`] with the
+/// `periodic` axes, among `walls`. A face lying on a closed tank side or on a non-periodic
+/// bound of the domain (within Δx/2: no fluid particle fits between) is dry: the block is
+/// solid there, but fluid never meets that face, so no wall particle faces it and no particle
+/// is put back through it. Along a periodic axis the block spans the domain (checked by the
+/// validation) and has no faces.
+pub fn solid_block<const D: usize>(
+    wall: &WallSpec,
+    walls: &[WallSpec],
+    domain: (&[f64], &[f64]),
+    dx: f64,
+    periodic: [bool; D],
+) -> Option<Block<D>> {
+    let WallSpec::Block { min, max, .. } = wall else {
+        return None;
+    };
+    let closed = |a: usize, upper: bool| {
+        walls.iter().filter_map(move |w| match w {
+            WallSpec::Tank { min, max, open, .. }
+                if !open.iter().any(|side| side.axis() == (a, upper)) =>
+            {
+                Some(if upper { max[a] } else { min[a] })
+            }
+            _ => None,
+        })
+    };
+    let wet = std::array::from_fn(|a| {
+        let lower = min[a] > domain.0[a] + 0.5 * dx
+            && closed(a, false).all(|side| min[a] > side + 0.5 * dx);
+        let upper =
+            max[a] < domain.1[a] - 0.5 * dx && closed(a, true).all(|side| max[a] < side - 0.5 * dx);
+        if periodic[a] {
+            [false; 2]
+        } else {
+            [lower, upper]
+        }
+    });
+    Some(Block {
+        lo: Vector::<D>::from_column_slice(&min[..D]),
+        hi: Vector::<D>::from_column_slice(&max[..D]),
+        solid: periodic.map(|p| !p),
+        wet,
+    })
 }
 
 /// The mirror planes of `wall` (none for dummy-particle walls): a mirror tank's closed faces,

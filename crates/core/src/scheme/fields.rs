@@ -24,8 +24,8 @@ pub struct Fields<const D: usize> {
     /// The kernel sum Σ_j ω_j W_ij with i itself (≈ 1 in the bulk, whatever its strain;
     /// ≈ 0.8 on a free surface): tells a cut-off neighbourhood from a stretched one.
     pub shepard: Vec<f64>,
-    /// Σ_w W_iw n_w over the wall neighbours of fluid particle i (zero away from walls; empty
-    /// when the case has no walls).
+    /// The unit wall normal of fluid particle i, Σ_w W_iw n_w over its wall neighbours
+    /// normalised (zero away from walls; empty when the case has no walls).
     pub wall_normal: Vec<Vector<D>>,
     /// Renormalisation matrix B_i (identity when renormalisation is off or clamped).
     pub b: Vec<Matrix<D>>,

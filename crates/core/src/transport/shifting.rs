@@ -134,8 +134,8 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
                 let n = f.normal[i];
                 shift -= n * shift.dot(&n);
             }
-            if let Some(wall) = f.wall_normal.get(i).and_then(|n| n.try_normalize(0.0)) {
-                shift -= wall * shift.dot(&wall);
+            if let Some(wall) = f.wall_normal.get(i) {
+                shift -= wall * shift.dot(wall);
             }
             *out = f.v[i] + shift;
         });

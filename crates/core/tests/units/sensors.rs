@@ -52,3 +52,35 @@ fn a_uniform_load_reads_its_pressure_and_other_faces_do_not_count() {
         0.0
     );
 }
+
+/// A uniform load of 1 Pa on a face at x = 0 (normal +x) made of point loads on a square
+/// grid of spacing `dx` over [−1, 1]², each carrying dx² of it.
+fn face(x: f64, dx: f64, p: f64) -> Vec<WallLoad<3>> {
+    let n = (2.0 / dx).round() as i64;
+    let mut loads = Vec::new();
+    for a in 0..n {
+        for b in 0..n {
+            let (y, z) = (-1.0 + (a as f64 + 0.5) * dx, -1.0 + (b as f64 + 0.5) * dx);
+            loads.push(WallLoad {
+                at: Vector::<3>::new(x, y, z),
+                normal: Vector::<3>::new(1.0, 0.0, 0.0),
+                force: Vector::<3>::new(-p * dx * dx, 0.0, 0.0),
+            });
+        }
+    }
+    loads
+}
+
+#[test]
+fn a_sensor_reads_its_own_face_not_a_parallel_one_behind_it() {
+    let dx = 0.02;
+    // Its own face at x = 0 carries 1000 Pa; another facing the same way 0.5 behind it
+    // (a tank wall behind a box) 3000 Pa.
+    let mut loads = face(0.0, dx, 1000.0);
+    loads.extend(face(-0.5, dx, 3000.0));
+    let read = wall_pressure(&loads, &Vector::<3>::new(0.0, 0.1, -0.2), 0.1, |d| d);
+    assert!((read - 1000.0).abs() < 1.0, "reads {read}");
+    // And the one behind reads its own load.
+    let read = wall_pressure(&loads, &Vector::<3>::new(-0.5, 0.1, -0.2), 0.1, |d| d);
+    assert!((read - 3000.0).abs() < 3.0, "reads {read}");
+}

@@ -16,7 +16,7 @@ fn tank(open: Vec<Side>) -> WallSpec {
 
 #[test]
 fn closed_tank_is_a_shell_of_whole_layers() {
-    let w = wall_particles::<2>(&tank(vec![]), 0.1, 3, [false; 2]);
+    let w = wall_particles::<2>(&tank(vec![]), 0.1, 3, None);
     // (10 + 6) × (5 + 6) lattice minus the 10 × 5 inside.
     assert_eq!(w.len(), 16 * 11 - 50);
     for p in &w {
@@ -47,7 +47,7 @@ fn a_mirror_tank_is_its_closed_faces_and_lays_no_particles() {
         slip: SlipKind::NoSlip,
         model: WallModel::Mirror,
     };
-    assert!(wall_particles::<2>(&wall, 0.1, 3, [false; 2]).is_empty());
+    assert!(wall_particles::<2>(&wall, 0.1, 3, None).is_empty());
     let planes = mirror_planes::<2>(&wall, 0.2, &Vector::<2>::new(0.5, 0.25));
     let normals: Vec<[f64; 2]> = planes.iter().map(|p| [p.normal[0], p.normal[1]]).collect();
     assert_eq!(normals, vec![[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]]);
@@ -81,7 +81,7 @@ fn a_plane_wall_faces_the_fluid() {
 
 #[test]
 fn open_top_has_no_lid() {
-    let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, [false; 2]);
+    let w = wall_particles::<2>(&tank(vec![Side::YMax]), 0.1, 3, None);
     assert_eq!(w.len(), 16 * 8 - 50);
     assert!(w.iter().all(|p| p.x[1] < 0.5));
 }
@@ -93,7 +93,10 @@ fn block_normals_leave_through_the_nearest_face() {
         max: vec![0.4, 0.2],
         slip: SlipKind::NoSlip,
     };
-    let w = wall_particles::<2>(&b, 0.1, 3, [false; 2]);
+    // Alone in a wide domain: every face is wet.
+    let domain: (&[f64], &[f64]) = (&[-1.0, -1.0], &[1.0, 1.0]);
+    let solid = solid_block::<2>(&b, std::slice::from_ref(&b), domain, 0.1, [false; 2]);
+    let w = wall_particles::<2>(&b, 0.1, 3, solid.as_ref());
     assert_eq!(w.len(), 8);
     let left = w
         .iter()
@@ -102,11 +105,60 @@ fn block_normals_leave_through_the_nearest_face() {
     assert_eq!(left.normal, Vector::<2>::new(-1.0, 0.0));
     assert!(w.iter().all(|p| p.slip == Slip::NoSlip));
     // A floor of a channel periodic in x: every normal is vertical.
-    let floor = wall_particles::<2>(&b, 0.1, 3, [true, false]);
+    let periodic = solid_block::<2>(&b, std::slice::from_ref(&b), domain, 0.1, [true, false]);
+    let floor = wall_particles::<2>(&b, 0.1, 3, periodic.as_ref());
     let up = floor.iter().filter(|p| p.x[1] > 0.1).count();
     assert!(up > 0);
     for p in &floor {
         let expected = if p.x[1] > 0.1 { 1.0 } else { -1.0 };
         assert_eq!(p.normal, Vector::<2>::new(0.0, expected), "at {:?}", p.x);
     }
+}
+
+#[test]
+fn a_block_on_a_tank_floor_has_no_bottom_face() {
+    let tank = WallSpec::Tank {
+        min: vec![0.0, 0.0],
+        max: vec![2.0, 1.5],
+        open: vec![Side::YMax],
+        slip: SlipKind::Free,
+        model: WallModel::Particles,
+    };
+    let block = WallSpec::Block {
+        min: vec![0.8, 0.0],
+        max: vec![1.2, 0.3],
+        slip: SlipKind::Free,
+    };
+    let walls = [tank, block.clone()];
+    let dx = 0.05;
+    let solid =
+        solid_block::<2>(&block, &walls, (&[-0.3, -0.3], &[2.3, 1.8]), dx, [false; 2]).unwrap();
+    assert_eq!(solid.wet, [[true, true], [false, true]]);
+    // The bottom row faces the sides or up, never down into the floor.
+    let particles = wall_particles::<2>(&block, dx, 3, Some(&solid));
+    assert_eq!(particles.len(), 8 * 6);
+    assert!(particles.iter().all(|w| w.normal.y >= 0.0));
+    let corner = particles
+        .iter()
+        .find(|w| w.x.x < 0.8 + dx && w.x.y < dx)
+        .unwrap();
+    assert_eq!(corner.normal, Vector::<2>::new(-1.0, 0.0));
+    // A particle that slipped into the block near its foot goes back out sideways.
+    let (depth, out) = solid.nearest_face(&Vector::<2>::new(1.15, 0.01));
+    assert!((depth - 0.05).abs() < 1e-12 && out == Vector::<2>::new(1.0, 0.0));
+    // A block floating clear of the floor keeps its bottom.
+    let floating = WallSpec::Block {
+        min: vec![0.8, 0.2],
+        max: vec![1.2, 0.3],
+        slip: SlipKind::Free,
+    };
+    let solid = solid_block::<2>(
+        &floating,
+        &walls,
+        (&[-0.3, -0.3], &[2.3, 1.8]),
+        dx,
+        [false; 2],
+    )
+    .unwrap();
+    assert_eq!(solid.wet, [[true, true], [true, true]]);
 }

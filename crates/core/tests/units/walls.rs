@@ -22,6 +22,7 @@ fn particles_that_crossed_a_wall_are_put_back() {
         lo: v(1.0, 1.0),
         hi: v(2.0, 2.0),
         solid: [true, true],
+        wet: [[true; 2]; 2],
     }];
     walls.reach = 0.1;
     let x = vec![v(0.3, -0.01), v(1.9, 1.4), v(0.5, -0.5), v(0.5, 0.5)];
