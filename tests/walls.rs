@@ -565,7 +565,7 @@ fn column(flux: &str, t_end: f64) -> Vec<(f64, f64)> {
     let m0 = sim.diagnostics().mass;
     let mut front = Vec::new();
     sim.advance_to(t_end / scale, |s, _| {
-        front.push((s.time * scale, s.front(0) / a));
+        front.push((s.time * scale, s.front(0, 1.0) / a));
         true
     })
     .unwrap_or_else(|e| panic!("{e}"));

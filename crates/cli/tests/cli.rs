@@ -461,6 +461,47 @@ fn monitor_front_and_height() {
         let value: f64 = line.split(',').nth(sensor).unwrap().parse().unwrap();
         assert_eq!(value, 0.0, "dry wall sensor: {line}");
     }
+    // A front moving towards −x (the 3D dam break's) reads the smallest coordinate: the first
+    // column of centres, Δx/2 = 0.05 from the block's left edge.
+    let (output, _, out) = run_text(
+        "monitor-front-neg",
+        &text.replace("front = \"x\"", "front = \"-x\""),
+        &[
+            "--set",
+            "domain.periodic=[false, false]",
+            "--set",
+            "domain.max=[2.0, 2.0]",
+        ],
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let front = header.iter().position(|h| *h == "front_neg_x").unwrap();
+    let first: f64 = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(front)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((first - 0.05).abs() < 1e-9, "front towards -x {first}");
+    // A direction the case does not have is refused with the key and the choices.
+    let (output, _, _) = run_text(
+        "monitor-front-z",
+        &text.replace("front = \"x\"", "front = \"z\""),
+        &[],
+    );
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success() && err.contains("monitor.front") && err.contains("\"y\""),
+        "{err}"
+    );
 }
 
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.

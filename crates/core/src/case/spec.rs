@@ -61,31 +61,58 @@ pub struct MonitorSpec {
     pub wall_pressure: Vec<Vec<f64>>,
     /// Radius of the sensors' window along the wall (absent: the kernel support 2h).
     pub sensor_radius: Option<f64>,
-    /// The surge front along this axis: the largest coordinate of any fluid particle (two-fluid
-    /// cases: of the first `[[material]]`).
-    pub front: Option<Axis>,
+    /// The surge front in this direction (`"x"`, `"-x"`, …): the coordinate of the fluid
+    /// particle furthest along it (two-fluid cases: of the first `[[material]]`).
+    pub front: Option<Direction>,
     /// Free-surface height at these horizontal positions (D − 1 coordinates each): the highest
-    /// fluid particle centre within h of the vertical line there, along the last axis.
+    /// level on the vertical line there where the particles' kernel-weighted volume is ½
+    /// (`Simulation::surface_height`).
     #[serde(default)]
     pub height: Vec<Vec<f64>>,
 }
 
-/// A coordinate axis.
+/// A direction along a coordinate axis, `"x"` or `"-x"` (and y, z).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Axis {
-    /// x.
+pub enum Direction {
+    /// +x.
+    #[serde(rename = "x")]
     X,
-    /// y.
+    /// +y.
+    #[serde(rename = "y")]
     Y,
-    /// z.
+    /// +z.
+    #[serde(rename = "z")]
     Z,
+    /// −x.
+    #[serde(rename = "-x")]
+    MinusX,
+    /// −y.
+    #[serde(rename = "-y")]
+    MinusY,
+    /// −z.
+    #[serde(rename = "-z")]
+    MinusZ,
 }
 
-impl Axis {
-    /// Its index.
-    pub fn index(self) -> usize {
-        self as usize
+impl Direction {
+    /// The axis index.
+    pub fn axis(self) -> usize {
+        self as usize % 3
+    }
+
+    /// +1 or −1.
+    pub fn sign(self) -> f64 {
+        if (self as usize) < 3 { 1.0 } else { -1.0 }
+    }
+
+    /// Its name in monitor columns: `x`, or `neg_x` for −x.
+    pub fn label(self) -> String {
+        let axis = ["x", "y", "z"][self.axis()];
+        if self.sign() > 0.0 {
+            axis.to_string()
+        } else {
+            format!("neg_{axis}")
+        }
     }
 }
 

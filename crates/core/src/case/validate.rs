@@ -223,13 +223,15 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         if let Some(r) = m.sensor_radius {
             c.positive("monitor.sensor_radius", r, "the sensor window radius (m)")?;
         }
-        if let Some(axis) = m.front
-            && axis.index() >= s.dimension
+        if let Some(front) = m.front
+            && front.axis() >= s.dimension
         {
+            let axes = ["\"x\"", "\"y\"", "\"z\""][..s.dimension].join(", ");
             return Err(c.fail(
                 "monitor.front",
                 format!(
-                    "= {axis:?}: the case has {} axes; use \"x\" or \"y\"",
+                    "= \"{}\": the case has {} axes; use one of {axes} (or \"-x\", … for the front moving towards smaller coordinates)",
+                    front.label().replace("neg_", "-"),
                     s.dimension
                 ),
             ));

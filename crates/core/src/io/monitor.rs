@@ -6,7 +6,7 @@
 //! flushed, so a run that stops early keeps every row written.
 
 use crate::Vector;
-use crate::case::spec::MonitorSpec;
+use crate::case::spec::{Direction, MonitorSpec};
 use crate::time::simulation::Simulation;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -31,7 +31,7 @@ pub struct Monitor<const D: usize> {
     points: Vec<Vector<D>>,
     sensors: Vec<Vector<D>>,
     sensor_radius: f64,
-    front: Option<usize>,
+    front: Option<Direction>,
     heights: Vec<Vec<f64>>,
 }
 
@@ -92,7 +92,7 @@ impl<const D: usize> Monitor<D> {
                 .map(|p| Vector::<D>::from_column_slice(p))
                 .collect(),
             sensor_radius: spec.sensor_radius.unwrap_or(2.0 * sim.smoothing_length()),
-            front: spec.front.map(|a| a.index()),
+            front: spec.front,
             heights: spec.height.clone(),
         };
         if !resume {
@@ -118,7 +118,7 @@ impl<const D: usize> Monitor<D> {
         }
         names.extend((0..self.points.len()).map(|k| format!("p_{k}")));
         names.extend((0..self.sensors.len()).map(|k| format!("wall_p_{k}")));
-        names.extend(self.front.map(|a| format!("front_{}", axes[a])));
+        names.extend(self.front.map(|f| format!("front_{}", f.label())));
         names.extend((0..self.heights.len()).map(|k| format!("height_{k}")));
         writeln!(self.out, "{}", names.join(","))
     }
@@ -155,7 +155,10 @@ impl<const D: usize> Monitor<D> {
                 .iter()
                 .map(|v| format!("{v:e}")),
         );
-        row.extend(self.front.map(|a| format!("{:e}", sim.front(a))));
+        row.extend(
+            self.front
+                .map(|f| format!("{:e}", sim.front(f.axis(), f.sign()))),
+        );
         row.extend(
             self.heights
                 .iter()

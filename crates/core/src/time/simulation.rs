@@ -635,15 +635,17 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
-    /// The surge front along `axis`: the largest coordinate of any fluid particle centre (with
-    /// two fluids, of any particle mostly of the first material, Y > ½).
-    pub fn front(&self, axis: usize) -> f64 {
+    /// The surge front along `axis` in the direction of `sign` (±1): the largest coordinate of
+    /// any fluid particle centre, or with −1 the smallest (with two fluids, of any particle
+    /// mostly of the first material, Y > ½).
+    pub fn front(&self, axis: usize, sign: f64) -> f64 {
         let p = &self.particles;
-        (0..p.fluid_count())
+        let furthest = (0..p.fluid_count())
             .into_par_iter()
             .filter(|&i| p.mass_fraction(i) > 0.5)
-            .map(|i| p.x[i][axis])
-            .reduce(|| f64::NEG_INFINITY, f64::max)
+            .map(|i| sign * p.x[i][axis])
+            .reduce(|| f64::NEG_INFINITY, f64::max);
+        sign * furthest
     }
 
     /// Free-surface height on the vertical line (last axis) through the horizontal position
