@@ -124,12 +124,12 @@ pub fn wall_particles<const D: usize>(
     }
 }
 
-/// The box of a `[[wall]]` block (None for other walls) in a domain [`lo`, `hi`] with the
-/// `periodic` axes, among `walls`. A face lying on a closed tank side or on a non-periodic
-/// bound of the domain (within Δx/2: no fluid particle fits between) is dry: the block is
-/// solid there, but fluid never meets that face, so no wall particle faces it and no particle
-/// is put back through it. Along a periodic axis the block spans the domain (checked by the
-/// validation) and has no faces.
+/// The box of a `[[wall]]` block (None for other walls) among `walls`, in a `domain` (lower
+/// and upper corner) with the `periodic` axes. A face lying on or beyond a closed side of a
+/// tank the block stands in, or on a non-periodic bound of the domain (within Δx/2: no fluid
+/// particle fits between), is dry: the block is solid there, but fluid never meets that face,
+/// so no wall particle faces it and no particle is put back through it. Along a periodic axis
+/// the block spans the domain (checked by the validation) and has no faces.
 pub fn solid_block<const D: usize>(
     wall: &WallSpec,
     walls: &[WallSpec],
@@ -140,10 +140,13 @@ pub fn solid_block<const D: usize>(
     let WallSpec::Block { min, max, .. } = wall else {
         return None;
     };
+    // The closed sides, lower or upper along axis a, of the tanks the block overlaps across a.
+    let (lo, hi) = (min, max);
     let closed = |a: usize, upper: bool| {
         walls.iter().filter_map(move |w| match w {
             WallSpec::Tank { min, max, open, .. }
-                if !open.iter().any(|side| side.axis() == (a, upper)) =>
+                if !open.iter().any(|side| side.axis() == (a, upper))
+                    && (0..D).all(|b| b == a || (lo[b] < max[b] && hi[b] > min[b])) =>
             {
                 Some(if upper { max[a] } else { min[a] })
             }

@@ -162,3 +162,31 @@ fn a_block_on_a_tank_floor_has_no_bottom_face() {
     .unwrap();
     assert_eq!(solid.wet, [[true, true], [true, true]]);
 }
+
+#[test]
+fn a_block_beside_a_tank_keeps_its_faces() {
+    // The tank's floor is at y = 0.5 over 0 ≤ x ≤ 1; a block at 2 ≤ x ≤ 2.4 reaching down to
+    // y = 0 stands outside it, so the floor's level does not dry its bottom.
+    let tank = WallSpec::Tank {
+        min: vec![0.0, 0.5],
+        max: vec![1.0, 1.5],
+        open: vec![Side::YMax],
+        slip: SlipKind::Free,
+        model: WallModel::Particles,
+    };
+    let block = WallSpec::Block {
+        min: vec![2.0, 0.2],
+        max: vec![2.4, 0.4],
+        slip: SlipKind::Free,
+    };
+    let walls = [tank, block.clone()];
+    let solid = solid_block::<2>(
+        &block,
+        &walls,
+        (&[-1.0, -1.0], &[3.0, 2.0]),
+        0.05,
+        [false; 2],
+    )
+    .unwrap();
+    assert_eq!(solid.wet, [[true, true], [true, true]]);
+}
