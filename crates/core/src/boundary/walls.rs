@@ -22,8 +22,8 @@
 //! neighbours (−v_i·n̂_i is i's approach speed), docs/theory.md (7.6). Not each wall particle's
 //! n_w: beside a convex edge of a block the particles of the other face are within i's support
 //! too, and their normals turned i's motion along its own face into a push off it; γ-SPH-ALE
-//! then blew up from the corners of a block in still water. At a mirror state this is the exact partial Riemann wall condition
-//! (docs/theory.md §7.3–7.4). It acts on the approach speed along the wall normal only — not
+//! then blew up from the corners of a block in still water. At a mirror state this is the
+//! exact partial Riemann wall condition (docs/theory.md §7.3–7.4). It acts on the approach speed along the wall normal only — not
 //! along the pair direction, which would brake tangential flow with an O(1/M) friction — so flow
 //! along the wall is not slowed and γ-SPH-ALE keeps its low-Mach accuracy. Without it, the
 //! centred wall coupling is undamped and forward Euler amplifies it (the hydrostatic tank's KE
@@ -103,7 +103,8 @@ pub struct Block<const D: usize> {
     /// Axes along which the block has faces.
     pub solid: [bool; D],
     /// Per axis, whether the lower and the upper face can meet fluid: not a face lying on a
-    /// closed tank side or on the domain's bound (a box standing on the floor has no bottom).
+    /// closed side of a tank the block stands in, or on the domain's bound (a box standing on
+    /// the floor has no bottom; crate::case::wall_lattice::solid_block).
     pub wet: [[bool; 2]; D],
 }
 

@@ -105,14 +105,14 @@ impl Direction {
         if (self as usize) < 3 { 1.0 } else { -1.0 }
     }
 
+    /// Its name in case files: `x`, `-x`, ….
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z", "-x", "-y", "-z"][self as usize]
+    }
+
     /// Its name in monitor columns: `x`, or `neg_x` for −x.
     pub fn label(self) -> String {
-        let axis = ["x", "y", "z"][self.axis()];
-        if self.sign() > 0.0 {
-            axis.to_string()
-        } else {
-            format!("neg_{axis}")
-        }
+        self.name().replace('-', "neg_")
     }
 }
 

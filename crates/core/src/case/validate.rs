@@ -231,7 +231,7 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
                 "monitor.front",
                 format!(
                     "= \"{}\": the case has {} axes; use one of {axes} (or \"-x\", … for the front moving towards smaller coordinates)",
-                    front.label().replace("neg_", "-"),
+                    front.name(),
                     s.dimension
                 ),
             ));
