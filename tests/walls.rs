@@ -334,57 +334,37 @@ const C0: f64 = 31.32;
 /// their corners (normals found by the code), gravity along the turned vertical and the
 /// particles on the turned lattice with the exact hydrostatic Tait density: mirror walls of
 /// any orientation and their corners must hold the fluid at rest like the upright tank.
-/// A tank of still water, H = 1, H/Δx = 20, with the dam-break cases' scheme (dummy walls, no
-/// β), and with `block` a block standing on its floor, as high and wide as the 3D dam break's
-/// box relative to its water (0.3 H, 0.4 H), the water filling the rest.
+/// The hydrostatic tank (H = 1) at H/Δx = 20 with the dam-break cases' walls (dummy particles,
+/// β = 0) to 3.1 √(H/g), and with `block` a block standing on its floor, as high and wide as
+/// the 3D dam break's box relative to its water (0.3 H, 0.4 H), the water filling the rest.
 fn still_water(flux: &str, block: bool) -> sphale_core::case::Case {
-    let fluid = if block {
-        [
+    let path = common::case_path("hydrostatic_tank.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if block {
+        let water = "[[fluid]]\nmin = [0.0, 0.0]\nmax = [2.0, 1.0]\n";
+        assert!(text.contains(water), "the case file's water block moved");
+        let pieces = [
             ([0.0, 0.0], [0.8, 1.0]),
             ([1.2, 0.0], [2.0, 1.0]),
             ([0.8, 0.3], [1.2, 1.0]),
-        ]
-        .as_slice()
-    } else {
-        [([0.0, 0.0], [2.0, 1.0])].as_slice()
-    };
-    let mut text = format!(
-        r#"
-dimension = 2
-[domain]
-min = [-0.3, -0.3]
-max = [2.3, 1.6]
-[resolution]
-dx = 0.05
-h_over_dx = 1.33
-[eos]
-type = "tait"
-rho0 = 1000.0
-c0 = 44.3
-gamma = 7.0
-[gravity]
-g = [0.0, -9.81]
-[scheme]
-flux = "{flux}"
-transport = "shifting"
-[time]
-end = 1.0
-[[wall]]
-type = "tank"
-min = [0.0, 0.0]
-max = [2.0, 1.5]
-open = ["y_max"]
-"#
-    );
-    for (min, max) in fluid {
-        text += &format!(
-            "[[fluid]]\nmin = {min:?}\nmax = {max:?}\nprofile = {{ type = \"hydrostatic\", surface = 1.0 }}\n"
-        );
+        ];
+        // The pieces share the original block's profile line, which follows its corners.
+        let around: String = pieces
+            .iter()
+            .map(|(min, max)| format!("[[fluid]]\nmin = {min:?}\nmax = {max:?}\n"))
+            .collect::<Vec<_>>()
+            .join("profile = { type = \"hydrostatic\", surface = 1.0 }\n");
+        text = text.replace(water, &around);
+        text += "\n[[wall]]\ntype = \"block\"\nmin = [0.8, 0.0]\nmax = [1.2, 0.3]\n";
     }
-    if block {
-        text += "[[wall]]\ntype = \"block\"\nmin = [0.8, 0.0]\nmax = [1.2, 0.3]\n";
-    }
-    sphale_core::case::Case::from_text(&text, "<still water>", None, &[])
+    let set = overrides(&[
+        &format!("scheme.flux={flux}"),
+        "scheme.beta=0.0",
+        "wall.0.model=\"particles\"",
+        "resolution.dx=0.05",
+        "time.end=1.0",
+    ]);
+    sphale_core::case::Case::from_text(&text, &path.display().to_string(), None, &set)
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -404,8 +384,8 @@ fn fastest(case: &sphale_core::case::Case) -> (f64, Simulation<2>) {
 fn a_block_in_still_water_adds_no_motion_and_its_sensors_read_the_hydrostatic_pressure() {
     for flux in ["gamma", "hllc"] {
         // Over 3 √(H/g) the open tank's free-surface corners stir the water a little (γ:
-        // 0.038 √(gH)); the block must not add to it. Before the fix γ-SPH-ALE blew up from
-        // the block's top corners (2.8 m/s by t = 3 √(H/g)): the acoustic wall term took each
+        // 0.042 √(gH)); the block must not add to it. Before the fix γ-SPH-ALE blew up from
+        // the block's top corners (6.1 m/s by t = 3 √(H/g)): the acoustic wall term took each
         // wall particle's own normal, so beside the block the particles of its top face turned
         // a vertical motion into a horizontal push.
         let (plain, _) = fastest(&still_water(flux, false));

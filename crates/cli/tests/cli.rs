@@ -415,82 +415,68 @@ fn monitor_front_and_height() {
     let text = format!(
         "{GOOD}[monitor]\nevery = 0.005\nfront = \"x\"\nheight = [[0.5]]\nwall_pressure = [[1.5, 0.1]]\n[[wall]]\ntype = \"block\"\nmin = [1.5, 0.0]\nmax = [1.8, 0.3]\n[[fluid]]\nmin = [0.45, 1.45]\nmax = [0.55, 1.55]\n"
     );
-    // One particle of spray at (0.5, 1.5) above the block, on the gauge's line.
-    let (output, _, out) = run_text(
-        "monitor-front",
-        &text,
-        &[
-            "--set",
-            "domain.periodic=[false, false]",
-            "--set",
-            "domain.max=[2.0, 2.0]",
-        ],
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (front, height, sensor) = (column("front_x"), column("height_0"), column("wall_p_0"));
-    let first: Vec<f64> = csv
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
+    // Runs `text` (one particle of spray at (0.5, 1.5) above the block, on the gauge's line)
+    // and returns the monitor's rows, each a map from column name to value.
+    let monitor = |tag: &str, text: &str| -> Vec<std::collections::HashMap<String, f64>> {
+        let (output, _, out) = run_text(
+            tag,
+            text,
+            &[
+                "--set",
+                "domain.periodic=[false, false]",
+                "--set",
+                "domain.max=[2.0, 2.0]",
+            ],
+        );
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
+        let header: Vec<String> = csv
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        csv.lines()
+            .skip(1)
+            .map(|line| {
+                header
+                    .iter()
+                    .cloned()
+                    .zip(line.split(',').map(|v| v.parse().unwrap()))
+                    .collect()
+            })
+            .collect()
+    };
+    let rows = monitor("monitor-front", &text);
+    let first = &rows[0];
     // The fluid block spans [0, 1]²: its last column of particle centres sits at 1 − Δx/2,
     // well short of the wall block at x ≥ 1.5. The height gauge finds the block's surface,
     // y = 1, where the particles' volume thins to half: not the top row's centres, and not the
     // spray particle above it (the highest centre on the line, which the gauge once read).
-    assert!(
-        first[front] < 1.0 && first[front] > 0.9,
-        "front {}",
-        first[front]
-    );
-    assert!(
-        (first[height] - 1.0).abs() < 0.025,
-        "height {}",
-        first[height]
-    );
+    let (front, height) = (first["front_x"], first["height_0"]);
+    assert!(front < 1.0 && front > 0.9, "front {front}");
+    assert!((height - 1.0).abs() < 0.025, "height {height}");
     // The wall block stays dry (the fluid ends 0.5 short of it): its sensor reads no load.
-    for line in csv.lines().skip(1) {
-        let value: f64 = line.split(',').nth(sensor).unwrap().parse().unwrap();
-        assert_eq!(value, 0.0, "dry wall sensor: {line}");
+    for row in &rows {
+        assert_eq!(
+            row["wall_p_0"], 0.0,
+            "dry wall sensor at t = {}",
+            row["time"]
+        );
     }
     // A front moving towards −x (the 3D dam break's) reads the smallest coordinate: the first
     // column of centres, Δx/2 = 0.05 from the block's left edge.
-    let (output, _, out) = run_text(
+    let rows = monitor(
         "monitor-front-neg",
         &text.replace("front = \"x\"", "front = \"-x\""),
-        &[
-            "--set",
-            "domain.periodic=[false, false]",
-            "--set",
-            "domain.max=[2.0, 2.0]",
-        ],
     );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let csv = std::fs::read_to_string(out.join("tiny.monitor.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let front = header.iter().position(|h| *h == "front_neg_x").unwrap();
-    let first: f64 = csv
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .nth(front)
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!((first - 0.05).abs() < 1e-9, "front towards -x {first}");
+    let front = rows[0]["front_neg_x"];
+    assert!((front - 0.05).abs() < 1e-9, "front towards -x {front}");
     // A direction the case does not have is refused with the key and the choices.
     let (output, _, _) = run_text(
         "monitor-front-z",

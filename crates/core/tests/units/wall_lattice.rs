@@ -115,27 +115,49 @@ fn block_normals_leave_through_the_nearest_face() {
     }
 }
 
-#[test]
-fn a_block_on_a_tank_floor_has_no_bottom_face() {
-    let tank = WallSpec::Tank {
-        min: vec![0.0, 0.0],
-        max: vec![2.0, 1.5],
+/// An open-topped, free-slip tank of dummy particles over [min, max].
+fn open_tank(min: [f64; 2], max: [f64; 2]) -> WallSpec {
+    WallSpec::Tank {
+        min: min.to_vec(),
+        max: max.to_vec(),
         open: vec![Side::YMax],
         slip: SlipKind::Free,
         model: WallModel::Particles,
-    };
-    let block = WallSpec::Block {
-        min: vec![0.8, 0.0],
-        max: vec![1.2, 0.3],
+    }
+}
+
+/// A free-slip block over [min, max].
+fn block(min: [f64; 2], max: [f64; 2]) -> WallSpec {
+    WallSpec::Block {
+        min: min.to_vec(),
+        max: max.to_vec(),
         slip: SlipKind::Free,
-    };
-    let walls = [tank, block.clone()];
-    let dx = 0.05;
-    let solid =
-        solid_block::<2>(&block, &walls, (&[-0.3, -0.3], &[2.3, 1.8]), dx, [false; 2]).unwrap();
-    assert_eq!(solid.wet, [[true, true], [false, true]]);
+    }
+}
+
+/// The wet faces of `b` among `walls` in the domain [−1, 3]², Δx = 0.05.
+fn wet_faces(b: &WallSpec, walls: &[WallSpec]) -> [[bool; 2]; 2] {
+    solid_block::<2>(b, walls, (&[-1.0, -1.0], &[3.0, 3.0]), 0.05, [false; 2])
+        .unwrap()
+        .wet
+}
+
+#[test]
+fn a_block_on_a_tank_floor_has_no_bottom_face() {
+    let on_floor = block([0.8, 0.0], [1.2, 0.3]);
+    let walls = [open_tank([0.0, 0.0], [2.0, 1.5]), on_floor.clone()];
+    assert_eq!(wet_faces(&on_floor, &walls), [[true, true], [false, true]]);
     // The bottom row faces the sides or up, never down into the floor.
-    let particles = wall_particles::<2>(&block, dx, 3, Some(&solid));
+    let dx = 0.05;
+    let solid = solid_block::<2>(
+        &on_floor,
+        &walls,
+        (&[-1.0, -1.0], &[3.0, 3.0]),
+        dx,
+        [false; 2],
+    )
+    .unwrap();
+    let particles = wall_particles::<2>(&on_floor, dx, 3, Some(&solid));
     assert_eq!(particles.len(), 8 * 6);
     assert!(particles.iter().all(|w| w.normal.y >= 0.0));
     let corner = particles
@@ -147,46 +169,15 @@ fn a_block_on_a_tank_floor_has_no_bottom_face() {
     let (depth, out) = solid.nearest_face(&Vector::<2>::new(1.15, 0.01));
     assert!((depth - 0.05).abs() < 1e-12 && out == Vector::<2>::new(1.0, 0.0));
     // A block floating clear of the floor keeps its bottom.
-    let floating = WallSpec::Block {
-        min: vec![0.8, 0.2],
-        max: vec![1.2, 0.3],
-        slip: SlipKind::Free,
-    };
-    let solid = solid_block::<2>(
-        &floating,
-        &walls,
-        (&[-0.3, -0.3], &[2.3, 1.8]),
-        dx,
-        [false; 2],
-    )
-    .unwrap();
-    assert_eq!(solid.wet, [[true, true], [true, true]]);
+    let floating = block([0.8, 0.2], [1.2, 0.3]);
+    assert_eq!(wet_faces(&floating, &walls), [[true; 2]; 2]);
 }
 
 #[test]
 fn a_block_beside_a_tank_keeps_its_faces() {
     // The tank's floor is at y = 0.5 over 0 ≤ x ≤ 1; a block at 2 ≤ x ≤ 2.4 reaching down to
-    // y = 0 stands outside it, so the floor's level does not dry its bottom.
-    let tank = WallSpec::Tank {
-        min: vec![0.0, 0.5],
-        max: vec![1.0, 1.5],
-        open: vec![Side::YMax],
-        slip: SlipKind::Free,
-        model: WallModel::Particles,
-    };
-    let block = WallSpec::Block {
-        min: vec![2.0, 0.2],
-        max: vec![2.4, 0.4],
-        slip: SlipKind::Free,
-    };
-    let walls = [tank, block.clone()];
-    let solid = solid_block::<2>(
-        &block,
-        &walls,
-        (&[-1.0, -1.0], &[3.0, 2.0]),
-        0.05,
-        [false; 2],
-    )
-    .unwrap();
-    assert_eq!(solid.wet, [[true, true], [true, true]]);
+    // y = 0.2 stands outside it, so the floor's level does not dry its bottom.
+    let beside = block([2.0, 0.2], [2.4, 0.4]);
+    let walls = [open_tank([0.0, 0.5], [1.0, 1.5]), beside.clone()];
+    assert_eq!(wet_faces(&beside, &walls), [[true; 2]; 2]);
 }
