@@ -13,21 +13,26 @@
 //! of a hydrostatic column is exact up to the lattice error.
 //!
 //! A fluid–wall pair exchanges no mass (the wall is impermeable, so Σ ωρ of the fluid is exact)
-//! and the momentum 2 ω_i ω_w p* B_i ∇W_iw with the acoustic solution of the mirror-state
-//! Riemann problem,
+//! and the momentum 2 ω_i ω_w [p̄ B_i∇W_iw + p_a (B_i∇W_iw·n_w)⁻ n_w] of the acoustic solution
+//! of the mirror-state Riemann problem, p̄ + p_a the wall pressure
 //!
-//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n̂_i, p_floor),
+//!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n_w, p_floor),
 //!
-//! n̂_i the fluid particle's own wall normal, the normalised Σ_w W_iw n_w of its wall
-//! neighbours (−v_i·n̂_i is i's approach speed), docs/theory.md (7.6). Not each wall particle's
-//! n_w: beside a convex edge of a block the particles of the other face are within i's support
-//! too, and their normals turned i's motion along its own face into a push off it; γ-SPH-ALE
-//! then blew up from the corners of a block in still water. At a mirror state this is the
-//! exact partial Riemann wall condition (docs/theory.md §7.3–7.4). It acts on the approach speed along the wall normal only — not
-//! along the pair direction, which would brake tangential flow with an O(1/M) friction — so flow
-//! along the wall is not slowed and γ-SPH-ALE keeps its low-Mach accuracy. Without it, the
-//! centred wall coupling is undamped and forward Euler amplifies it (the hydrostatic tank's KE
-//! grew ×10 per 0.2 s). Walls are at rest, so v_i is also the velocity relative to the wall.
+//! split into the centred p̄ = max(½(p_i + p_w), p_floor) along the pair gradient and the
+//! acoustic p_a = p* − p̄ along w's normal alone, weighted by the part of the gradient that
+//! points into w's face ((x)⁻ = max(−x, 0)), docs/theory.md (7.6)–(7.7). Summed over i's wall
+//! pairs the acoustic part is a damping −ρ_i c_i Σ_w (a·n_w)⁻ n_w n_wᵀ v_i, symmetric and
+//! positive at any corner, so it only takes energy out. Along the pair gradient instead, the
+//! damping Σ_w a n_wᵀ is not symmetric beside a convex edge of a block (the other face's wall
+//! particles turned i's motion along its face into a push off it) and γ-SPH-ALE blew up from
+//! the corners of a block in still water; along i's averaged wall normal it was stable but in
+//! a concave corner softened the wall i runs into. At a mirror state this is the exact partial
+//! Riemann wall condition (docs/theory.md §7.3–7.4). It acts on the approach speed along the
+//! wall normal only — not along the pair direction, which would brake tangential flow with an
+//! O(1/M) friction — so flow along the wall is not slowed and γ-SPH-ALE keeps its low-Mach
+//! accuracy. Without it, the centred wall coupling is undamped and forward Euler amplifies it
+//! (the hydrostatic tank's KE grew ×10 per 0.2 s). Walls are at rest, so v_i is also the
+//! velocity relative to the wall.
 //!
 //! Walls never pull on the fluid: p_w and p* are floored at p_floor = min(p(ρ0), 0) — the
 //! free-surface pressure of a free-surface EOS, zero for one with a background pressure.
@@ -214,6 +219,39 @@ impl<const D: usize> Walls<D> {
             .sum()
     }
 
+    /// The unit normal (into the fluid) of the wall surface nearest to `x`: a tank face, a
+    /// plane or a block's wet face. A wall sensor reads the face it stands on
+    /// (crate::boundary::sensors); None where the run has no walls.
+    pub fn face_normal(&self, x: &Vector<D>) -> Option<Vector<D>> {
+        let outside = |v: f64, lo: f64, hi: f64| (lo - v).max(v - hi).max(0.0);
+        let planes = self.surfaces.iter().map(|s| {
+            let along: f64 = (0..D)
+                .map(|a| outside(x[a], s.lo[a], s.hi[a]).powi(2))
+                .sum();
+            (s.depth(x).powi(2) + along, s.normal)
+        });
+        let faces = self.blocks.iter().flat_map(|b| {
+            (0..D).filter(|&a| b.solid[a]).flat_map(move |a| {
+                [(0, b.lo[a], -1.0), (1, b.hi[a], 1.0)]
+                    .into_iter()
+                    .filter(move |&(side, ..)| b.wet[a][side])
+                    .map(move |(_, at, sign)| {
+                        let along: f64 = (0..D)
+                            .filter(|&c| c != a && b.solid[c])
+                            .map(|c| outside(x[c], b.lo[c], b.hi[c]).powi(2))
+                            .sum();
+                        let mut normal = Vector::<D>::zeros();
+                        normal[a] = sign;
+                        ((x[a] - at).powi(2) + along, normal)
+                    })
+            })
+        });
+        planes
+            .chain(faces)
+            .min_by(|p, q| p.0.total_cmp(&q.0))
+            .map(|(_, normal)| normal)
+    }
+
     /// Number of fluid particles in a set of `n`.
     pub fn fluid(&self, n: usize) -> usize {
         self.first.min(n)
@@ -373,22 +411,20 @@ impl<const D: usize> Walls<D> {
         u - n * (2.0 * u.dot(&n))
     }
 
-    /// The pressure p* a fluid particle i and a wall particle w exchange (see the module
-    /// notes; docs/theory.md (7.6)).
+    /// The momentum fluid particle i gives wall particle w, per 2ω_iω_w, `a` the pair gradient
+    /// (see the module notes; docs/theory.md (7.6)): the centred pressure along a and the
+    /// acoustic part along w's normal n_w, weighted by the share of a that points into w's face.
     /// With two fluids the wall's pressure is the one extrapolated from i's own fluid (for a
     /// mixed particle, weighted by its α).
     #[inline]
-    pub fn pressure<E: Material>(&self, f: &Fields<D>, i: usize, w: usize) -> f64 {
-        // Along i's own wall normal, not w's: next to a convex edge of a block the wall
-        // particles of the other face are within i's support too, and their normals turned
-        // i's motion along its own face into a pressure (module notes).
-        let own = f.wall_normal[i];
-        let normal = if own == Vector::<D>::zeros() {
-            self.normal[w - self.first]
-        } else {
-            own
-        };
-        let approach = -f.v[i].dot(&normal);
+    pub fn momentum<E: Material>(
+        &self,
+        f: &Fields<D>,
+        i: usize,
+        w: usize,
+        a: &Vector<D>,
+    ) -> Vector<D> {
+        let n = self.normal[w - self.first];
         let p_wall = if E::MIXTURE {
             let [p1, p2] = f.wall_pressures[w - self.first];
             let alpha = f.alpha[i];
@@ -396,7 +432,13 @@ impl<const D: usize> Walls<D> {
         } else {
             f.p[w]
         };
-        (0.5 * (f.p[i] + p_wall) + f.rho[i] * f.c[i] * approach).max(self.p_floor)
+        let centred = (0.5 * (f.p[i] + p_wall)).max(self.p_floor);
+        // −v_i·n_w is i's approach speed to w's face; the floor keeps p* ≥ p_floor on a flat wall.
+        let acoustic = (-f.rho[i] * f.c[i] * f.v[i].dot(&n)).max(self.p_floor - centred);
+        // Only a pair whose gradient points into w's face (i in front of it) damps, and it
+        // damps along n_w alone: the damping matrix Σ_w |a·n_w| n_w n_wᵀ is symmetric and
+        // positive, so the acoustic term can only take energy out, at any corner.
+        a * centred + n * (a.dot(&n).min(0.0) * acoustic)
     }
 }
 

@@ -442,11 +442,10 @@ where
         let a = wall_gradient(walls, &f.b, i, w, grad);
         let ww = omega[i] * omega[w];
         let ale = (f.v0[i] - f.v[i] + walls.mirror(w, &f.v0[i]) - f.v[w]).dot(&a) * ww;
-        let p = walls.pressure::<E>(f, i, w);
         (
             PairFlux {
                 mass: 0.0,
-                momentum: a * (2.0 * ww * p),
+                momentum: walls.momentum::<E>(f, i, w, &a) * (2.0 * ww),
             },
             ale,
         )

@@ -2,6 +2,7 @@
 //! (called once per stage, never per pair), time-step control and instability detection.
 
 use crate::boundary::sensors::{self, WallLoad};
+use crate::boundary::walls::Walls;
 use crate::flux::NumericalFlux;
 use crate::io::diagnostics::{Diagnostics, Shape, deterministic_sum};
 use crate::operators::renormalisation::PairGradient;
@@ -53,6 +54,8 @@ pub trait Engine<const D: usize>: Send + Sync {
     /// Puts back fluid particles that crossed a wall surface in the step (Walls::contain);
     /// returns how many.
     fn contain(&self, state: &mut State<D>) -> usize;
+    /// The run's walls (their surfaces: the face a wall sensor stands on).
+    fn walls(&self) -> &Walls<D>;
 }
 
 struct SchemeEngine<E, F: NumericalFlux<D>, A, const D: usize> {
@@ -90,6 +93,9 @@ where
     }
     fn contain(&self, state: &mut State<D>) -> usize {
         self.scheme.walls.contain(state)
+    }
+    fn walls(&self) -> &Walls<D> {
+        &self.scheme.walls
     }
     fn workspace(&self) -> &Workspace<D> {
         &self.workspace
@@ -631,7 +637,12 @@ impl<const D: usize> Simulation<D> {
         let loads = self.engine.wall_loads(&self.particles.x);
         points
             .par_iter()
-            .map(|s| sensors::wall_pressure(&loads, s, radius, |d| self.domain.minimum_image(d)))
+            .map(|s| match self.engine.walls().face_normal(s) {
+                Some(n) => {
+                    sensors::wall_pressure(&loads, s, &n, radius, |d| self.domain.minimum_image(d))
+                }
+                None => 0.0,
+            })
             .collect()
     }
 

@@ -26,7 +26,8 @@ fn the_weights_integrate_to_one() {
 
 /// A uniform load p on a floor (normal +y), as pairs spread along it at spacing dx, each
 /// pushing p·dx downwards, reads p; a second face (a wall at x = 0, normal +x) next to it
-/// does not count, and a sensor away from every load reads 0.
+/// does not count, the corner's diagonal loads count for both faces by their share along each
+/// normal, and a sensor away from every load reads 0.
 #[test]
 fn a_uniform_load_reads_its_pressure_and_other_faces_do_not_count() {
     let (p, dx) = (3.0, 0.01);
@@ -43,14 +44,24 @@ fn a_uniform_load_reads_its_pressure_and_other_faces_do_not_count() {
         force: Vector::<2>::new(-7.0 * dx, 0.0),
     }));
     let same = |d| d;
-    let reading = wall_pressure(&loads, &Vector::<2>::new(2.0, 0.0), 0.05, same);
+    let (up, right) = (Vector::<2>::new(0.0, 1.0), Vector::<2>::new(1.0, 0.0));
+    let reading = wall_pressure(&loads, &Vector::<2>::new(2.0, 0.0), &up, 0.05, same);
     assert!((reading - p).abs() < 1e-3 * p, "{reading}");
-    let side = wall_pressure(&loads, &Vector::<2>::new(0.0, 0.3), 0.05, same);
+    let side = wall_pressure(&loads, &Vector::<2>::new(0.0, 0.3), &right, 0.05, same);
     assert!((side - 7.0).abs() < 1e-2, "{side}");
-    assert_eq!(
-        wall_pressure(&[], &Vector::<2>::new(0.0, 0.3), 0.05, same),
-        0.0
+    // One corner load (normal diagonal) pushing (−1, −2): the floor reads its 2, the wall its 1.
+    let corner = [WallLoad {
+        at: Vector::<2>::new(0.0, 0.0),
+        normal: Vector::<2>::new(1.0, 1.0).normalize(),
+        force: Vector::<2>::new(-1.0, -2.0),
+    }];
+    let at_corner = Vector::<2>::new(0.0, 0.0);
+    let (floor, wall) = (
+        wall_pressure(&corner, &at_corner, &up, 0.05, same),
+        wall_pressure(&corner, &at_corner, &right, 0.05, same),
     );
+    assert!((floor / wall - 2.0).abs() < 1e-12, "{floor} {wall}");
+    assert_eq!(wall_pressure(&[], &at_corner, &right, 0.05, same), 0.0);
 }
 
 /// A uniform load of 1 Pa on a face at x = 0 (normal +x) made of point loads on a square
@@ -78,9 +89,10 @@ fn a_sensor_reads_its_own_face_not_a_parallel_one_behind_it() {
     // (a tank wall behind a box) 3000 Pa.
     let mut loads = face(0.0, dx, 1000.0);
     loads.extend(face(-0.5, dx, 3000.0));
-    let read = wall_pressure(&loads, &Vector::<3>::new(0.0, 0.1, -0.2), 0.1, |d| d);
+    let n = Vector::<3>::new(1.0, 0.0, 0.0);
+    let read = wall_pressure(&loads, &Vector::<3>::new(0.0, 0.1, -0.2), &n, 0.1, |d| d);
     assert!((read - 1000.0).abs() < 1.0, "reads {read}");
     // And the one behind reads its own load.
-    let read = wall_pressure(&loads, &Vector::<3>::new(-0.5, 0.1, -0.2), 0.1, |d| d);
+    let read = wall_pressure(&loads, &Vector::<3>::new(-0.5, 0.1, -0.2), &n, 0.1, |d| d);
     assert!((read - 3000.0).abs() < 3.0, "reads {read}");
 }
