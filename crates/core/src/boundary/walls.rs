@@ -13,7 +13,7 @@
 //! of a hydrostatic column is exact up to the lattice error.
 //!
 //! A fluid–wall pair exchanges no mass (the wall is impermeable, so Σ ωρ of the fluid is exact)
-//! and the momentum 2 ω_i ω_w [p̄ B_i∇W_iw + p_a (B_i∇W_iw·n_w)⁻ n_w] of the acoustic solution
+//! and the momentum 2 ω_i ω_w [p̄ B_i∇W_iw − p_a (B_i∇W_iw·n_w)⁻ n_w] of the acoustic solution
 //! of the mirror-state Riemann problem, p̄ + p_a the wall pressure
 //!
 //!   p* = max(½(p_i + p_w) − ρ_i c_i v_i·n_w, p_floor),
@@ -114,20 +114,26 @@ pub struct Block<const D: usize> {
 }
 
 impl<const D: usize> Block<D> {
+    /// The wet faces: (axis, the face's coordinate on it, the sign of its outward normal).
+    pub fn wet_faces(&self) -> impl Iterator<Item = (usize, f64, f64)> + '_ {
+        (0..D).filter(|&a| self.solid[a]).flat_map(move |a| {
+            [(0, self.lo[a], -1.0), (1, self.hi[a], 1.0)]
+                .into_iter()
+                .filter(move |&(side, ..)| self.wet[a][side])
+                .map(move |(_, at, sign)| (a, at, sign))
+        })
+    }
+
     /// For a point inside the block: its depth below the nearest wet face and that face's
     /// outward unit normal (the way out).
     pub fn nearest_face(&self, x: &Vector<D>) -> (f64, Vector<D>) {
         let (mut depth, mut normal) = (f64::INFINITY, Vector::<D>::zeros());
-        for a in (0..D).filter(|&a| self.solid[a]) {
-            for (d, sign, wet) in [
-                (x[a] - self.lo[a], -1.0, self.wet[a][0]),
-                (self.hi[a] - x[a], 1.0, self.wet[a][1]),
-            ] {
-                if wet && d < depth {
-                    depth = d;
-                    normal = Vector::<D>::zeros();
-                    normal[a] = sign;
-                }
+        for (a, at, sign) in self.wet_faces() {
+            let d = sign * (at - x[a]);
+            if d < depth {
+                depth = d;
+                normal = Vector::<D>::zeros();
+                normal[a] = sign;
             }
         }
         (depth, normal)
@@ -231,19 +237,14 @@ impl<const D: usize> Walls<D> {
             (s.depth(x).powi(2) + along, s.normal)
         });
         let faces = self.blocks.iter().flat_map(|b| {
-            (0..D).filter(|&a| b.solid[a]).flat_map(move |a| {
-                [(0, b.lo[a], -1.0), (1, b.hi[a], 1.0)]
-                    .into_iter()
-                    .filter(move |&(side, ..)| b.wet[a][side])
-                    .map(move |(_, at, sign)| {
-                        let along: f64 = (0..D)
-                            .filter(|&c| c != a && b.solid[c])
-                            .map(|c| outside(x[c], b.lo[c], b.hi[c]).powi(2))
-                            .sum();
-                        let mut normal = Vector::<D>::zeros();
-                        normal[a] = sign;
-                        ((x[a] - at).powi(2) + along, normal)
-                    })
+            b.wet_faces().map(move |(a, at, sign)| {
+                let along: f64 = (0..D)
+                    .filter(|&c| c != a && b.solid[c])
+                    .map(|c| outside(x[c], b.lo[c], b.hi[c]).powi(2))
+                    .sum();
+                let mut normal = Vector::<D>::zeros();
+                normal[a] = sign;
+                ((x[a] - at).powi(2) + along, normal)
             })
         });
         planes

@@ -83,16 +83,16 @@ pub fn wall_particles<const D: usize>(
             WallSpec::Block { .. } => {
                 let block = block.expect("a block wall comes with its box");
                 let mut nearest: Option<(i64, Vector<D>)> = None;
-                for a in (0..D).filter(|&a| block.solid[a]) {
-                    for (row, sign, wet) in [
-                        (k[a], -1.0, block.wet[a][0]),
-                        (counts[a] - 1 - k[a], 1.0, block.wet[a][1]),
-                    ] {
-                        if wet && nearest.is_none_or(|(rows, _)| row < rows) {
-                            let mut normal = Vector::<D>::zeros();
-                            normal[a] = sign;
-                            nearest = Some((row, normal));
-                        }
+                for (a, _, sign) in block.wet_faces() {
+                    let row = if sign < 0.0 {
+                        k[a]
+                    } else {
+                        counts[a] - 1 - k[a]
+                    };
+                    if nearest.is_none_or(|(rows, _)| row < rows) {
+                        let mut normal = Vector::<D>::zeros();
+                        normal[a] = sign;
+                        nearest = Some((row, normal));
                     }
                 }
                 // A block with no wet face meets no fluid and needs no particles.
