@@ -1,4 +1,4 @@
-//! The bi-fluid model (docs/theory.md §11, docs/validation/two_phase.md): each fluid's mass
+//! The bi-fluid model (docs/theory.md §13, docs/validation/two_phase.md): each fluid's mass
 //! conserved to round-off, 0 ≤ Y ≤ 1, pure particles pure away from the interface, still water
 //! under air at rest, and the short versions of the two-fluid cases. The full runs are
 //! `--ignored` (scripts/two_phase_study.sh).
@@ -184,9 +184,8 @@ fn still_water_under_air_stays_at_rest_to_20_time_units() {
     still_tank("hllc", 20.0, 1e-2);
 }
 
-/// A periodic box of two fluids of density ratio `ratio` in a Taylor–Green vortex, the second
-/// fluid in a stripe of width `width` turned by the flow.
-fn stirred_pair(flux: &str, ratio: f64, width: f64) -> Case {
+/// A periodic unit box at Δx = 0.04 run with `flux`, its materials and fluid blocks in `body`.
+fn periodic_box(flux: &str, body: &str) -> Case {
     let text = format!(
         r#"
 dimension = 2
@@ -196,16 +195,26 @@ max = [1.0, 1.0]
 periodic = [true, true]
 [resolution]
 dx = 0.04
+[scheme]
+flux = "{flux}"
+[time]
+end = 1.0
+{body}"#
+    );
+    Case::from_text(&text, "<periodic box>", None, &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A periodic box of two fluids of density ratio `ratio` in a Taylor–Green vortex, the second
+/// fluid in a stripe of width `width` turned by the flow.
+fn stirred_pair(flux: &str, ratio: f64, width: f64) -> Case {
+    let body = format!(
+        r#"
 [[material]]
 name = "one"
 eos = {{ type = "tait", rho0 = 1000.0, c0 = 20.0 }}
 [[material]]
 name = "two"
 eos = {{ type = "linear", rho0 = {rho2}, c0 = 40.0 }}
-[scheme]
-flux = "{flux}"
-[time]
-end = 1.0
 [[fluid]]
 min = [0.0, 0.0]
 max = [1.0, 1.0]
@@ -220,7 +229,7 @@ material = "two"
         lo = 0.5 - 0.5 * width,
         hi = 0.5 + 0.5 * width,
     );
-    Case::from_text(&text, "<stirred pair>", None, &[]).unwrap_or_else(|e| panic!("{e}"))
+    periodic_box(flux, &body)
 }
 
 proptest! {
@@ -495,6 +504,204 @@ fn water_facing_air_is_not_compressed_by_it() {
     assert!(densest < 1010.0, "water compressed to {densest} kg/m³");
     assert!(
         energy <= e0 * (1.0 + 1e-4),
+        "energy rose to {energy} from {e0}"
+    );
+}
+
+/// The wall load p/(ρ0 g H) against t √(g/H) at Buchner's 0.2 H and Lobovsky's sensors (z = 3,
+/// 15, 30, 80 mm scaled by H/0.3 m) on the downstream wall and the total energy, every 0.0005 s,
+/// and the surge front (water, Y > ½) every step, of a tank impact run.
+struct TankRecord {
+    loads: Vec<Vec<(f64, f64)>>,
+    energy: Vec<f64>,
+    front: Vec<(f64, f64)>,
+}
+
+const TANK_H: f64 = 0.6;
+const TANK_SENSORS: [f64; 5] = [
+    0.2 * TANK_H,
+    0.003 * 2.0,
+    0.015 * 2.0,
+    0.03 * 2.0,
+    0.08 * 2.0,
+];
+
+/// Runs `sim` (a tank impact case, H = 0.6) to t √(g/H) = `end`.
+fn tank_impact(sim: &mut Simulation<2>, end: f64) -> TankRecord {
+    let scale = (9.81 / TANK_H).sqrt();
+    let wall = 5.366 * TANK_H;
+    let sensors: Vec<sphale_core::Vector<2>> = TANK_SENSORS
+        .iter()
+        .map(|&z| sphale_core::Vector::<2>::new(wall, z))
+        .collect();
+    let radius = 2.0 * sim.smoothing_length();
+    let mut record = TankRecord {
+        loads: vec![Vec::new(); sensors.len()],
+        energy: Vec::new(),
+        front: Vec::new(),
+    };
+    let mut next = 0.0;
+    sim.advance_to(end / scale, |s, _| {
+        record.front.push((s.time * scale, s.front(0, 1.0)));
+        if s.time >= next {
+            let loads = s.wall_pressure(&sensors, radius);
+            for (signal, p) in record.loads.iter_mut().zip(loads) {
+                signal.push((s.time * scale, p / (1000.0 * 9.81 * TANK_H)));
+            }
+            record.energy.push(s.diagnostics().energy);
+            next += 0.0005;
+        }
+        true
+    })
+    .unwrap_or_else(|e| panic!("tank impact: {e}"));
+    record
+}
+
+/// The share of the load through 3.3 < T < 5 (`signal`, at z = 15 mm × H/0.3) inside Lobovsky's
+/// 2.5–97.5 % band of repeated experiments (docs/validation/data/), and its mean.
+fn inside_lobovsky_band(signal: &[(f64, f64)]) -> (f64, f64) {
+    let path = common::data_path("lobovsky_2014_sensor2_z15mm_percentiles.csv");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let band: Vec<[f64; 3]> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[3]]
+        })
+        .collect();
+    let at = |t: f64| {
+        let k = band.partition_point(|b| b[0] < t).clamp(1, band.len() - 1);
+        let (a, b) = (band[k - 1], band[k]);
+        let s = (t - a[0]) / (b[0] - a[0]);
+        (a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2]))
+    };
+    let window: Vec<(f64, f64)> = signal
+        .iter()
+        .copied()
+        .filter(|s| (3.3..=5.0).contains(&s.0))
+        .collect();
+    let inside = window
+        .iter()
+        .filter(|(t, p)| {
+            let (lo, hi) = at(*t);
+            (lo..=hi).contains(p)
+        })
+        .count();
+    let mean = window.iter().map(|s| s.1).sum::<f64>() / window.len() as f64;
+    (inside as f64 / window.len() as f64, mean)
+}
+
+/// The front's distance from the column's face (2H) at `t`, in H.
+fn front_run(front: &[(f64, f64)], t: f64) -> f64 {
+    let after = front.iter().position(|s| s.0 >= t).expect("run past t");
+    (front[after].1 - 2.0 * TANK_H) / TANK_H
+}
+
+/// The water–air tank impact as its case file runs it (H/Δx = 40, γ-SPH-ALE), beside the
+/// one-fluid `cases/dam_break_tank.toml`, against the goals of docs/validation/two_phase.md
+/// that it meets: to t √(g/H) = 8 without blow-up, both masses to round-off, the total energy
+/// never above its start (the contact's pressure term (13.6); without it the energy rose from
+/// T ≈ 3 and the run ended at T = 7.25); the front at T = 1, 1.5, 2, the impact onset and the
+/// mean load at 0.2 H over 3.3–5 within 5 % of the one-fluid run. The second peak (goal 5.6–6.2)
+/// and the share of the 15 mm load in Lobovsky's band are printed: not met (measured 6.46–6.48
+/// and 17 %, docs/validation/two_phase.md).
+#[test]
+#[ignore = "validation run: about 50 min on 2 threads"]
+fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
+    let mut one_fluid = common::build_2d(&common::load("dam_break_tank.toml", &[]), 2);
+    let one = tank_impact(&mut one_fluid, 5.0);
+    let mut sim = common::build_2d(&common::load("dam_break_water_air.toml", &[]), 2);
+    let start = start_masses(&sim);
+    let two = tank_impact(&mut sim, 8.0);
+    check_invariants(&sim, start, 1e-12, 2.0 * 0.015 * 2.66);
+    let (e0, e_max) = (
+        two.energy[0],
+        two.energy.iter().copied().fold(0.0, f64::max),
+    );
+    eprintln!(
+        "water–air: {} steps, {} wall bounces, energy ≤ {e_max:.2} (start {e0:.2})",
+        sim.step,
+        sim.wall_bounces()
+    );
+    assert!(
+        e_max <= e0 * (1.0 + 1e-4),
+        "energy rose to {e_max} from {e0}"
+    );
+    for t in [1.0, 1.5, 2.0] {
+        let (ours, theirs) = (front_run(&two.front, t), front_run(&one.front, t));
+        eprintln!("front at T = {t}: {ours:.3} H against {theirs:.3} H one-fluid");
+        assert!((ours / theirs - 1.0).abs() <= 0.05, "front at T = {t}");
+    }
+    let (ours, theirs) = (
+        common::impact_measures(&two.loads[0]),
+        common::impact_measures(&one.loads[0]),
+    );
+    eprintln!(
+        "at 0.2 H: onset {:.3} against {:.3}, mean over 3.3–5 {:.3} against {:.3} one-fluid",
+        ours.0, theirs.0, ours.1, theirs.1
+    );
+    assert!((ours.0 / theirs.0 - 1.0).abs() <= 0.05, "onset");
+    assert!((ours.1 / theirs.1 - 1.0).abs() <= 0.05, "mean load");
+    for (z, signal) in TANK_SENSORS.iter().zip(&two.loads) {
+        let second = common::impact_measures(signal).2;
+        eprintln!("second peak at z = {z:.3} m: {second:.3} (goal 5.6–6.2)");
+    }
+    let (inside, mean15) = inside_lobovsky_band(&two.loads[2]);
+    eprintln!(
+        "z = 15 mm × H/0.3, 3.3–5: {:.0} % inside Lobovsky's band, mean {mean15:.3}",
+        100.0 * inside
+    );
+}
+
+/// A drop of water (3 × 3 particles) compressed to 1e5 Pa in a periodic box of air at rest
+/// (no gravity), γ-SPH-ALE: the contact's pressure term (docs/theory.md (13.6)) lets the drop
+/// expand into the air until the two pressures meet, as a drop thrown off the tank impact's
+/// breaker must. Without it (the velocity jump of (13.5) alone) the drop keeps its pressure.
+#[test]
+fn a_compressed_drop_expands_into_the_air_around_it() {
+    let body = r#"
+[[material]]
+name = "water"
+eos = { type = "tait", rho0 = 1000.0, c0 = 20.0, background_pressure = 10.0 }
+[[material]]
+name = "air"
+eos = { type = "linear", rho0 = 1.0, c0 = 40.0, p0 = 10.0 }
+[[fluid]]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+material = "air"
+[[fluid.region]]
+min = [0.44, 0.44]
+max = [0.56, 0.56]
+material = "water"
+pressure = 1e5
+"#;
+    let case = periodic_box("gamma", body);
+    let mut sim = common::build_2d(&case, 2);
+    let start = start_masses(&sim);
+    let drop_pressure = |s: &Simulation<2>| {
+        let (p, pressure) = (&s.particles, s.pressure());
+        let water: Vec<usize> = (0..p.fluid_count()).filter(|&i| p.y[i] > 0.5).collect();
+        assert_eq!(water.len(), 9);
+        water.iter().map(|&i| pressure[i]).fold(0.0, f64::max)
+    };
+    let (p0, e0) = (drop_pressure(&sim), sim.diagnostics().energy);
+    let mut energy: f64 = e0;
+    sim.advance_to(0.05, |s, _| {
+        energy = energy.max(s.diagnostics().energy);
+        true
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    check_invariants(&sim, start, 1e-12, 2.0 * 0.04 * 2.66);
+    let p1 = drop_pressure(&sim);
+    println!(
+        "drop pressure {p0:.4e} → {p1:.4e} Pa by t = 0.05 s; energy ≤ {energy:.4e} (start {e0:.4e})"
+    );
+    assert!(p1 < 0.05 * p0, "the drop kept {p1} Pa of {p0}");
+    assert!(
+        energy <= e0 * (1.0 + 1e-9),
         "energy rose to {energy} from {e0}"
     );
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{build_2d, load};
+use common::{build_2d, impact_measures, load};
 use sphale_core::Vector;
 use sphale_core::case::ParticleInput;
 use sphale_core::particles::ParticleKind;
@@ -595,43 +595,6 @@ fn column_collapse_front_follows_the_experiments() {
         eprintln!("{flux}: front reaches Z = 2 at T = {t2:.3}");
         assert!((1.25..=1.75).contains(&t2), "{flux}: Z = 2 at T = {t2}");
     }
-}
-
-/// The measures of docs/validation/dam_break_tank.md for a raw sensor signal (t √(g/H), p/(ρ0gH)):
-/// impact onset (first p > 0.25), mean over 3.3 < T < 5, time of the largest value in 5.3 < T < 7
-/// (the second peak), and the noise, rms of p about its running mean over 0.2 in 3.3 < T < 5 — the
-/// same as scripts/plot_dam_break.py.
-fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
-    let onset = signal
-        .iter()
-        .find(|s| s.1 > 0.25)
-        .map_or(f64::INFINITY, |s| s.0);
-    let window: Vec<(f64, f64)> = signal
-        .iter()
-        .copied()
-        .filter(|s| s.0 > 3.3 && s.0 < 5.0)
-        .collect();
-    let mean = window.iter().map(|s| s.1).sum::<f64>() / window.len() as f64;
-    let second = signal
-        .iter()
-        .filter(|s| s.0 > 5.3 && s.0 < 7.0)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(f64::NAN, |s| s.0);
-    let running = |t: f64| {
-        let near: Vec<f64> = signal
-            .iter()
-            .filter(|s| (s.0 - t).abs() < 0.1)
-            .map(|s| s.1)
-            .collect();
-        near.iter().sum::<f64>() / near.len() as f64
-    };
-    let noise = (window
-        .iter()
-        .map(|s| (s.1 - running(s.0)).powi(2))
-        .sum::<f64>()
-        / window.len() as f64)
-        .sqrt();
-    (onset, mean, second, noise)
 }
 
 /// The tank impact as the case file runs it (H/Δx = 40) against the one-phase goals of

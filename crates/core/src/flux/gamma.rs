@@ -160,6 +160,11 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
         }
     }
 
+    /// γ: for equal impedances the contact's pressure term is then the γ term's velocity.
+    fn contact_pressure_weight(&self) -> f64 {
+        self.gamma
+    }
+
     fn prepare<E: Material>(
         &self,
         eos: &E,

@@ -76,6 +76,11 @@ pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
         gravity: Option<Vector<D>>,
         scratch: &mut Self::Scratch,
     );
+    /// With a Lagrangian contact, the weight of the contact's pressure term in its velocity
+    /// (docs/theory.md (13.6)); none by default.
+    fn contact_pressure_weight(&self) -> f64 {
+        0.0
+    }
     /// The speed of an explicit dissipation of this flux that the step size must resolve
     /// besides the sound speed (time::step_size::StepLimit::Dissipation); none by default.
     fn dissipation_speed(&self, _fields: &Fields<D>) -> f64 {

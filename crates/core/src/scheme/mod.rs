@@ -108,6 +108,28 @@ fn contact_jump<const D: usize>(dv: Vector<D>, rij: &Vector<D>, zi: f64, zj: f64
     dv + rij * (normal * (2.0 * zj / (zi + zj) - 1.0))
 }
 
+/// The pressure part of the same contact's motion, 2γ(p_i − p_j − ρ̄ g·r_ij)/(Z_i + Z_j) along
+/// n_ij = −r_ij/r (docs/theory.md (13.6)): i expands when its pressure exceeds the contact's
+/// beyond the pair's hydrostatic step, so that a drop that broke off compressed relaxes to the
+/// air's pressure. `weight` is the flux's γ: for equal impedances this is the γ term's own
+/// velocity, moved from the mass flux into the volume rate.
+#[inline(always)]
+fn contact_relaxation<const D: usize>(
+    rij: &Vector<D>,
+    (pi, pj): (f64, f64),
+    (rhoi, rhoj): (f64, f64),
+    (zi, zj): (f64, f64),
+    g: &Vector<D>,
+    weight: f64,
+) -> Vector<D> {
+    let r = rij.norm();
+    if r == 0.0 {
+        return Vector::<D>::zeros();
+    }
+    let excess = pi - pj - 0.5 * (rhoi + rhoj) * g.dot(rij);
+    rij * (-2.0 * weight * excess / ((zi + zj) * r))
+}
+
 impl<E, F, A, const D: usize> FluidScheme<E, F, A, D>
 where
     E: Material,
@@ -344,9 +366,11 @@ where
         let (clamp, h, omega) = (self.lambda_clamp, self.kernel.h(), &state.omega);
         let w_self = self.kernel.value(0.0);
         let (rho, v) = (&f.rho, &f.v);
-        let (y, c_sound) = (&f.y, &f.c);
+        let (y, c_sound, p) = (&f.y, &f.c, &f.p);
         // Folded at compile time: false for one fluid and for MUSCL-HLLC.
         let contact = E::MIXTURE && F::LAGRANGIAN_CONTACT;
+        let gravity = self.body.gravity.unwrap_or_else(Vector::<D>::zeros);
+        let relax = self.flux.contact_pressure_weight();
         let grads = F::NEEDS_GRADIENTS;
         let (start, end) = (range.start, range.end);
         // Without gradients the slope arrays are empty: zip them as empty slices.
@@ -376,6 +400,8 @@ where
             let mut sum = omega[i] * w_self;
             let mut sr = Vector::<D>::zeros();
             let mut sv = Matrix::<D>::zeros();
+            // The contacts' pressure relaxation: in the volume rate only, not in the slopes.
+            let mut sp = Matrix::<D>::zeros();
             for nb in nl.neighbours(i) {
                 let j = nb.j as usize;
                 let g = nb.grad() * omega[j];
@@ -388,6 +414,9 @@ where
                 }
                 let dv = if contact && i < fluid && j < fluid && y[i] != y[j] {
                     let (zi, zj) = (rho[i] * c_sound[i], rho[j] * c_sound[j]);
+                    let (pij, rhoij) = ((p[i], p[j]), (rho[i], rho[j]));
+                    sp += contact_relaxation(&nb.rij, pij, rhoij, (zi, zj), &gravity, relax)
+                        * g.transpose();
                     contact_jump(v[j] - v[i], &nb.rij, zi, zj)
                 } else {
                     v[j] - v[i]
@@ -401,7 +430,12 @@ where
                 *b = clamped_inverse(&e, *lambda, clamp);
             }
             let grad_v = sv * b.transpose();
-            *div = grad_v.trace();
+            *div = grad_v.trace()
+                + if contact {
+                    (sp * b.transpose()).trace()
+                } else {
+                    0.0
+                };
             *shepard = sum;
             (h * c, *b * sr, grad_v)
         };
