@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::{TANK_H, tank_impact};
 use proptest::prelude::*;
 use sphale_core::case::Case;
 use sphale_core::time::simulation::Simulation;
@@ -508,16 +509,7 @@ fn water_facing_air_is_not_compressed_by_it() {
     );
 }
 
-/// The wall load p/(ρ0 g H) against t √(g/H) at Buchner's 0.2 H and Lobovsky's sensors (z = 3,
-/// 15, 30, 80 mm scaled by H/0.3 m) on the downstream wall and the total energy, every 0.0005 s,
-/// and the surge front (water, Y > ½) every step, of a tank impact run.
-struct TankRecord {
-    loads: Vec<Vec<(f64, f64)>>,
-    energy: Vec<f64>,
-    front: Vec<(f64, f64)>,
-}
-
-const TANK_H: f64 = 0.6;
+/// Buchner's 0.2 H and Lobovsky's sensors (z = 3, 15, 30, 80 mm scaled by H/0.3 m).
 const TANK_SENSORS: [f64; 5] = [
     0.2 * TANK_H,
     0.003 * 2.0,
@@ -525,37 +517,6 @@ const TANK_SENSORS: [f64; 5] = [
     0.03 * 2.0,
     0.08 * 2.0,
 ];
-
-/// Runs `sim` (a tank impact case, H = 0.6) to t √(g/H) = `end`.
-fn tank_impact(sim: &mut Simulation<2>, end: f64) -> TankRecord {
-    let scale = (9.81 / TANK_H).sqrt();
-    let wall = 5.366 * TANK_H;
-    let sensors: Vec<sphale_core::Vector<2>> = TANK_SENSORS
-        .iter()
-        .map(|&z| sphale_core::Vector::<2>::new(wall, z))
-        .collect();
-    let radius = 2.0 * sim.smoothing_length();
-    let mut record = TankRecord {
-        loads: vec![Vec::new(); sensors.len()],
-        energy: Vec::new(),
-        front: Vec::new(),
-    };
-    let mut next = 0.0;
-    sim.advance_to(end / scale, |s, _| {
-        record.front.push((s.time * scale, s.front(0, 1.0)));
-        if s.time >= next {
-            let loads = s.wall_pressure(&sensors, radius);
-            for (signal, p) in record.loads.iter_mut().zip(loads) {
-                signal.push((s.time * scale, p / (1000.0 * 9.81 * TANK_H)));
-            }
-            record.energy.push(s.diagnostics().energy);
-            next += 0.0005;
-        }
-        true
-    })
-    .unwrap_or_else(|e| panic!("tank impact: {e}"));
-    record
-}
 
 /// The share of the load through 3.3 < T < 5 (`signal`, at z = 15 mm × H/0.3) inside Lobovsky's
 /// 2.5–97.5 % band of repeated experiments (docs/validation/data/), and its mean.
@@ -611,10 +572,10 @@ fn front_run(front: &[(f64, f64)], t: f64) -> f64 {
 #[ignore = "validation run: about 50 min on 2 threads"]
 fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
     let mut one_fluid = common::build_2d(&common::load("dam_break_tank.toml", &[]), 2);
-    let one = tank_impact(&mut one_fluid, 5.0);
+    let one = tank_impact(&mut one_fluid, 5.0, &TANK_SENSORS, |_| {});
     let mut sim = common::build_2d(&common::load("dam_break_water_air.toml", &[]), 2);
     let start = start_masses(&sim);
-    let two = tank_impact(&mut sim, 8.0);
+    let two = tank_impact(&mut sim, 8.0, &TANK_SENSORS, |_| {});
     check_invariants(&sim, start, 1e-12, 2.0 * 0.015 * 2.66);
     let (e0, e_max) = (
         two.energy[0],

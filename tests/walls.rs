@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{build_2d, impact_measures, load};
+use common::{TANK_H, build_2d, impact_measures, load, tank_impact};
 use sphale_core::Vector;
 use sphale_core::case::ParticleInput;
 use sphale_core::particles::ParticleKind;
@@ -608,32 +608,18 @@ fn column_collapse_front_follows_the_experiments() {
 #[test]
 #[ignore = "validation run (~45 min, both fluxes)"]
 fn tank_impact_follows_the_experiments() {
-    let h = 0.6;
-    let scale = (G / h).sqrt();
+    let h = TANK_H;
     // (height above the floor / H, Lobovsky's onset there).
     let onsets = [(0.01, 2.43), (0.1, 2.53)];
     for extra in [vec![], vec!["scheme.flux=hllc"]] {
         let case = load("dam_break_tank.toml", &overrides(&extra));
         let mut sim = build_2d(&case, 2);
-        let sensors: Vec<Vector<2>> = [0.01, 0.1, 0.2]
-            .iter()
-            .map(|z| Vector::<2>::new(5.366 * h, z * h))
-            .collect();
-        let radius = 2.0 * sim.smoothing_length();
-        let mut signals = vec![Vec::new(); sensors.len()];
-        let (mut next, mut leak) = (0.0, 0.0f64);
-        sim.advance_to(8.0 / scale, |s, _| {
+        let mut leak = 0.0f64;
+        let heights = [0.01 * h, 0.1 * h, 0.2 * h];
+        let signals = tank_impact(&mut sim, 8.0, &heights, |s| {
             leak = leak.max(penetration(s, [0.0, 0.0], [5.366 * h, 3.0 * h]));
-            if s.time >= next {
-                let p = s.wall_pressure(&sensors, radius);
-                for (signal, p) in signals.iter_mut().zip(p) {
-                    signal.push((s.time * scale, p / (RHO0 * G * h)));
-                }
-                next += 0.0005;
-            }
-            true
         })
-        .unwrap_or_else(|e| panic!("{e}"));
+        .loads;
         let what = format!("tank impact {extra:?}");
         let (_, mean, second, noise) = impact_measures(&signals[2]);
         eprintln!(

@@ -82,3 +82,53 @@ pub fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
         .sqrt();
     (onset, mean, second, noise)
 }
+
+/// What a tank-impact run records (H = `TANK_H`): the wall load p/(ρ0 g H) against t √(g/H) at
+/// each sensor height on the downstream wall and the total energy every 0.0005 s, and the
+/// surge front (water: Y > ½) after every step.
+pub struct TankRecord {
+    pub loads: Vec<Vec<(f64, f64)>>,
+    pub energy: Vec<f64>,
+    pub front: Vec<(f64, f64)>,
+}
+
+/// Water depth H of the tank-impact cases (dam_break_tank.toml, dam_break_water_air.toml).
+pub const TANK_H: f64 = 0.6;
+
+/// Runs the tank impact `sim` to t √(g/H) = `end`, recording the wall load at `heights` (m
+/// above the floor, on the wall at x = 5.366 H); `each_step` sees the simulation after every
+/// step (e.g. to check containment).
+pub fn tank_impact(
+    sim: &mut Simulation<2>,
+    end: f64,
+    heights: &[f64],
+    mut each_step: impl FnMut(&Simulation<2>),
+) -> TankRecord {
+    let scale = (9.81 / TANK_H).sqrt();
+    let sensors: Vec<sphale_core::Vector<2>> = heights
+        .iter()
+        .map(|&z| sphale_core::Vector::<2>::new(5.366 * TANK_H, z))
+        .collect();
+    let radius = 2.0 * sim.smoothing_length();
+    let mut record = TankRecord {
+        loads: vec![Vec::new(); sensors.len()],
+        energy: Vec::new(),
+        front: Vec::new(),
+    };
+    let mut next = 0.0;
+    sim.advance_to(end / scale, |s, _| {
+        each_step(s);
+        record.front.push((s.time * scale, s.front(0, 1.0)));
+        if s.time >= next {
+            let loads = s.wall_pressure(&sensors, radius);
+            for (signal, p) in record.loads.iter_mut().zip(loads) {
+                signal.push((s.time * scale, p / (1000.0 * 9.81 * TANK_H)));
+            }
+            record.energy.push(s.diagnostics().energy);
+            next += 0.0005;
+        }
+        true
+    })
+    .unwrap_or_else(|e| panic!("tank impact: {e}"));
+    record
+}
