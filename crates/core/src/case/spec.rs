@@ -387,12 +387,38 @@ pub struct TimeSpec {
     pub integrator: Option<IntegratorKind>,
     /// Step rule (default `courant` for HLLC, `geometric` for γ-SPH-ALE).
     pub step_rule: Option<StepRuleKind>,
-    /// Courant number of the rule (default 0.4 for `courant`, 0.3 for `geometric`).
-    pub cfl: Option<f64>,
+    /// Courant number of the rule (default 0.6 for `courant`, 0.3 for `geometric`): one number,
+    /// or one per flux (`{ gamma = 0.5 }`), since the two schemes' steps differ.
+    pub cfl: Option<CflSpec>,
     /// C of the geometric rule: `measured` (default) or `lattice`.
     pub geometric_constant: Option<GeometricConstantKind>,
     /// Optional cap on Δt.
     pub max_dt: Option<f64>,
+}
+
+/// `time.cfl`: one Courant number for whichever flux the case runs, or one per flux, so that a
+/// case file can set γ-SPH-ALE's step and still run MUSCL-HLLC at its own with
+/// `--set scheme.flux=hllc`.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(
+    untagged,
+    expecting = "a Courant number, or one per flux as a table with the keys `gamma` and `hllc`, e.g. { gamma = 0.5 }"
+)]
+pub enum CflSpec {
+    /// The same number for both fluxes.
+    All(f64),
+    /// Per flux; a flux left out keeps its rule's default.
+    PerFlux(PerFluxCfl),
+}
+
+/// `time.cfl = { gamma = …, hllc = … }`.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PerFluxCfl {
+    /// γ-SPH-ALE's.
+    pub gamma: Option<f64>,
+    /// MUSCL-HLLC's.
+    pub hllc: Option<f64>,
 }
 
 impl CaseSpec {
@@ -413,13 +439,22 @@ impl CaseSpec {
         })
     }
 
-    /// The Courant number, defaulted by rule. The talk's γ-SPH-ALE value is 0.15; 0.3 halves
-    /// the steps with every validation case passing (the step scales γ-SPH-ALE's dissipation;
-    /// at 0.5 the tank impact's lowest sensor rises late), and MUSCL-HLLC with SSP-RK2 runs at 0.4
-    /// (docs/theory.md §5.8, §9.2, docs/performance.md).
+    /// The Courant number of the case's flux, defaulted by rule. The talk's γ-SPH-ALE value is
+    /// 0.15; 0.3 halves the steps with every validation case passing (the step scales
+    /// γ-SPH-ALE's α term; at 0.5 the low-Mach rotating patch gains kinetic energy, while the dam
+    /// breaks, whose case files set 0.5, keep their measures), and MUSCL-HLLC with SSP-RK2 runs at
+    /// 0.6 (docs/theory.md §5.8, §9.2, docs/performance.md).
     pub fn cfl(&self) -> f64 {
-        self.time.cfl.unwrap_or(match self.step_rule() {
-            StepRuleKind::Courant => 0.4,
+        let given = match self.time.cfl {
+            Some(CflSpec::All(cfl)) => Some(cfl),
+            Some(CflSpec::PerFlux(per)) => match self.scheme.flux {
+                FluxKind::Gamma => per.gamma,
+                FluxKind::Hllc => per.hllc,
+            },
+            None => None,
+        };
+        given.unwrap_or(match self.step_rule() {
+            StepRuleKind::Courant => 0.6,
             StepRuleKind::Geometric => 0.3,
         })
     }

@@ -1,7 +1,7 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
 use super::spec::{
-    EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
+    CflSpec, EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
 };
 use super::wall_lattice;
 use super::{Case, CaseError, locate};
@@ -179,11 +179,22 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     if let Some(dt) = s.time.max_dt {
         c.positive("time.max_dt", dt, "the time-step cap")?;
     }
-    if !(s.cfl() > 0.0 && s.cfl() <= 1.0) {
-        return Err(c.fail(
-            "time.cfl",
-            format!("= {}: the Courant number must lie in (0, 1]", s.cfl()),
-        ));
+    // Both fluxes' entries, also the one this run does not use (a `--set scheme.flux` away).
+    let cfls = match s.time.cfl {
+        Some(CflSpec::All(cfl)) => vec![("time.cfl", cfl)],
+        Some(CflSpec::PerFlux(per)) => [("time.cfl.gamma", per.gamma), ("time.cfl.hllc", per.hllc)]
+            .into_iter()
+            .filter_map(|(key, cfl)| cfl.map(|cfl| (key, cfl)))
+            .collect(),
+        None => Vec::new(),
+    };
+    for (key, cfl) in cfls {
+        if !(cfl > 0.0 && cfl <= 1.0) {
+            return Err(c.fail(
+                key,
+                format!("= {cfl}: the Courant number must lie in (0, 1]"),
+            ));
+        }
     }
     c.within("scheme.gamma", sc.gamma, 0.0, 100.0, "γ")?;
     c.within("scheme.shift_r", sc.shift_r, 0.0, 10.0, "the shifting R")?;

@@ -40,9 +40,14 @@ impl<const D: usize> PairGradient<D> for OneSided<D> {
     }
 }
 
-/// Eigenvalues of a symmetric matrix (ascending) and the matching unit eigenvectors (columns),
-/// by cyclic Jacobi rotations: exact enough after a handful of sweeps for D ≤ 3.
+/// Eigenvalues of a symmetric matrix (ascending) and the matching unit eigenvectors (columns):
+/// in closed form in 2D (every particle needs one per stage, and the Jacobi sweeps were 6 % of
+/// a step), by cyclic Jacobi rotations otherwise, exact enough after a handful of sweeps for
+/// D ≤ 3.
 pub fn symmetric_eigen<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
+    if D == 2 {
+        return symmetric_eigen_2(m);
+    }
     let mut a = *m;
     let mut v = Matrix::<D>::identity();
     for _sweep in 0..12 {
@@ -91,6 +96,34 @@ pub fn symmetric_eigen<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) 
     idx.sort_by(|&x, &y| a[(x, x)].total_cmp(&a[(y, y)]));
     let values = Vector::<D>::from_fn(|k, _| a[(idx[k], idx[k])]);
     let vectors = Matrix::<D>::from_fn(|r, c| v[(r, idx[c])]);
+    (values, vectors)
+}
+
+/// The 2 × 2 case of [`symmetric_eigen`]: λ = m ∓ √(((a − d)/2)² + b²) with m = (a + d)/2,
+/// and the eigenvector of the smaller one from whichever row of M − λI is the longer (the
+/// other can vanish to round-off); the larger one's is its perpendicular.
+fn symmetric_eigen_2<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
+    let (a, b, d) = (m[(0, 0)], 0.5 * (m[(0, 1)] + m[(1, 0)]), m[(1, 1)]);
+    let mean = 0.5 * (a + d);
+    let radius = (0.5 * (a - d)).hypot(b);
+    let (low, high) = (mean - radius, mean + radius);
+    // Rows of M − λ_low I: (a − λ, b) and (b, d − λ); the eigenvector is perpendicular to them.
+    let (u, w) = if (a - low).abs() >= (d - low).abs() {
+        (-b, a - low)
+    } else {
+        (d - low, -b)
+    };
+    let norm = u.hypot(w);
+    let (u, w) = if norm > 0.0 {
+        (u / norm, w / norm)
+    } else if a <= d {
+        (1.0, 0.0)
+    } else {
+        (0.0, 1.0)
+    };
+    let values = Vector::<D>::from_fn(|k, _| if k == 0 { low } else { high });
+    let column = [[u, w], [-w, u]];
+    let vectors = Matrix::<D>::from_fn(|r, c| column[c][r]);
     (values, vectors)
 }
 

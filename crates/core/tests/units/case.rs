@@ -61,6 +61,31 @@ fn bad_override_is_reported() {
     assert!(e.message.contains("key=value"), "{e}");
 }
 
+/// `time.cfl` is one number or one per flux; a flux left out keeps its rule's default, and an
+/// entry is checked even when the case runs the other flux.
+#[test]
+fn cfl_is_one_number_or_one_per_flux() {
+    let cfl = |o: &[&str]| parse(MINIMAL, o).unwrap().spec.cfl();
+    assert_eq!(cfl(&["scheme.flux=gamma"]), 0.3);
+    assert_eq!(cfl(&["scheme.flux=hllc"]), 0.6);
+    assert_eq!(cfl(&["scheme.flux=hllc", "time.cfl=0.25"]), 0.25);
+    let per_flux = MINIMAL.replace("end = 0.1", "end = 0.1\ncfl = { gamma = 0.5 }");
+    let cfl = |flux: &str| {
+        let o = [format!("scheme.flux={flux}")];
+        Case::from_text(&per_flux, "test.toml", None, &o)
+            .unwrap()
+            .spec
+            .cfl()
+    };
+    assert_eq!((cfl("gamma"), cfl("hllc")), (0.5, 0.6));
+    let e = parse(MINIMAL, &["scheme.flux=gamma", "time.cfl={hllc=1.5}"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("time.cfl.hllc"), "{e}");
+    assert!(e.message.contains("(0, 1]"), "{e}");
+    let e = parse(MINIMAL, &["time.cfl={gama=0.5}"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("time.cfl"), "{e}");
+    assert!(e.message.contains("keys `gamma` and `hllc`"), "{e}");
+}
+
 /// MINIMAL with two materials in place of [eos], the fluid block `block` and a region
 /// over its upper half of material `region_material`.
 fn two_fluids(block: &str, region_material: &str) -> String {
