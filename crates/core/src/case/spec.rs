@@ -411,6 +411,28 @@ pub enum CflSpec {
     PerFlux(PerFluxCfl),
 }
 
+impl CflSpec {
+    /// The number given for `flux`, if any.
+    pub fn for_flux(&self, flux: FluxKind) -> Option<f64> {
+        match (self, flux) {
+            (Self::All(cfl), _) => Some(*cfl),
+            (Self::PerFlux(per), FluxKind::Gamma) => per.gamma,
+            (Self::PerFlux(per), FluxKind::Hllc) => per.hllc,
+        }
+    }
+
+    /// Every number given, with its key (for validation: also the flux a run does not use).
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        match self {
+            Self::All(cfl) => vec![("time.cfl", *cfl)],
+            Self::PerFlux(per) => [("time.cfl.gamma", per.gamma), ("time.cfl.hllc", per.hllc)]
+                .into_iter()
+                .filter_map(|(key, cfl)| cfl.map(|cfl| (key, cfl)))
+                .collect(),
+        }
+    }
+}
+
 /// `time.cfl = { gamma = …, hllc = … }`.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -445,14 +467,7 @@ impl CaseSpec {
     /// breaks, whose case files set 0.5, keep their measures), and MUSCL-HLLC with SSP-RK2 runs at
     /// 0.6 (docs/theory.md §5.8, §9.2, docs/performance.md).
     pub fn cfl(&self) -> f64 {
-        let given = match self.time.cfl {
-            Some(CflSpec::All(cfl)) => Some(cfl),
-            Some(CflSpec::PerFlux(per)) => match self.scheme.flux {
-                FluxKind::Gamma => per.gamma,
-                FluxKind::Hllc => per.hllc,
-            },
-            None => None,
-        };
+        let given = self.time.cfl.and_then(|c| c.for_flux(self.scheme.flux));
         given.unwrap_or(match self.step_rule() {
             StepRuleKind::Courant => 0.6,
             StepRuleKind::Geometric => 0.3,

@@ -1,7 +1,7 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
 use super::spec::{
-    CflSpec, EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
+    EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
 };
 use super::wall_lattice;
 use super::{Case, CaseError, locate};
@@ -180,15 +180,7 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
         c.positive("time.max_dt", dt, "the time-step cap")?;
     }
     // Both fluxes' entries, also the one this run does not use (a `--set scheme.flux` away).
-    let cfls = match s.time.cfl {
-        Some(CflSpec::All(cfl)) => vec![("time.cfl", cfl)],
-        Some(CflSpec::PerFlux(per)) => [("time.cfl.gamma", per.gamma), ("time.cfl.hllc", per.hllc)]
-            .into_iter()
-            .filter_map(|(key, cfl)| cfl.map(|cfl| (key, cfl)))
-            .collect(),
-        None => Vec::new(),
-    };
-    for (key, cfl) in cfls {
+    for (key, cfl) in s.time.cfl.map(|c| c.entries()).unwrap_or_default() {
         if !(cfl > 0.0 && cfl <= 1.0) {
             return Err(c.fail(
                 key,
