@@ -241,16 +241,19 @@ fn gamma_sph_ale_goals_at_l100() {
 /// docs/theory.md §5.10: at M = 0.01 the γ term must still damp the particle-scale pressure modes,
 /// or they grow and the patch gains kinetic energy (the physical exchange with the internal
 /// energy is O(M²) there; the scheme should only dissipate). L/Δx = 50 to tω = 1.5 with the
-/// case file's h/Δx = 2 (run with `--ignored`, minutes). Measured, peak gain over the start: γ = 0.5 +2.52 %, 0.8 +0.51 %
-/// (with a pressure spike of −0.86 ρ0ω²L² at one particle by tω = 1.5), 1.0 +0.12 %, 1.2 and
-/// 1.6 none; first-order transported values (+0.45 %) or α = 1.6 (+0.70 %) do not cure it.
-/// At L/Δx = 25 even γ = 0.8 gains nothing (the coarser lattice's upwind loss hides it).
+/// case file's h/Δx = 2 (run with `--ignored`, minutes). Measured at cfl 0.15, peak gain over
+/// the start: γ = 0.5 +2.52 %, 0.8 +0.51 % (with a pressure spike of −0.86 ρ0ω²L² at one
+/// particle by tω = 1.5), 1.0 +0.12 %, 1.2 and 1.6 none; first-order transported values
+/// (+0.45 %) or α = 1.6 (+0.70 %) do not cure it. At L/Δx = 25 even γ = 0.8 gains nothing (the
+/// coarser lattice's upwind loss hides it). The step is the talk's energy-stable cfl 0.15
+/// (docs/theory.md §5.8): at the default 0.3 forward Euler's own energy error shows, +0.013 %
+/// (and +0.35 % at 0.5; 2026-12-24).
 #[test]
 #[ignore = "validation run: minutes"]
 fn low_mach_patch_gains_no_kinetic_energy() {
-    let p = patch("gamma", 0.01, 50.0, 1.5);
+    let p = patch_with("gamma", 0.01, 50.0, 1.5, &["time.cfl=0.15"]);
     eprintln!(
-        "γ L/Δx=50 M=0.01 to tω 1.5: peak KE gain {:.4} %, KE loss {:.3} %",
+        "γ L/Δx=50 M=0.01 cfl 0.15 to tω 1.5: peak KE gain {:.4} %, KE loss {:.3} %",
         100.0 * p.ke_peak_gain,
         100.0 * p.ke_loss
     );

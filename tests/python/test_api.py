@@ -168,7 +168,7 @@ def test_steering_setters():
 def test_last_step_names_the_limit_that_set_it():
     """The geometric rule with the measured C (on a lattice the lattice value, 2.07 for
     Wendland C2 at h/Δx 1.33; larger on a jittered set) or, with `geometric_constant =
-    "lattice"`, 2.07 whatever the set; then the β term's limit 1.5 h/(C βU) once βU is large
+    "lattice"`, 2.07 whatever the set (and none measured); then the β term's limit 1.5 h/(C βU) once βU is large
     (docs/theory.md §2.6, §9.3)."""
     h, c_geom = 1.33 * 0.1, 2.07
     sim = sphale.Simulation(sphale.Case.from_dict(dict(BOX, scheme={"flux": "gamma"})))
@@ -188,8 +188,13 @@ def test_last_step_names_the_limit_that_set_it():
         sim = sphale.Simulation(sphale.Case.from_dict(case).with_particles(jittered))
         sim.step(1)
         s = sim.last_step
-        assert s["c_geom"] > 1.05 * c_geom
-        used = s["c_geom"] if rule == "measured" else c_geom
+        if rule == "measured":
+            assert s["c_geom"] > 1.05 * c_geom
+            used = s["c_geom"]
+        else:
+            # Not measured: the stage skips the square root per pair that C costs.
+            assert s["c_geom"] is None
+            used = c_geom
         assert s["dt"] == pytest.approx(0.3 * h / (used * s["c_max"]), rel=5e-3), rule
     case = dict(BOX, scheme={"flux": "gamma", "beta": 200.0})
     sim = sphale.Simulation(sphale.Case.from_dict(case))

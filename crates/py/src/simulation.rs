@@ -259,7 +259,8 @@ impl PySimulation {
     /// The last step (None before the first): ``dt``, ``limit`` (what set it: "rule",
     /// "dissipation", "gravity", "viscosity", "max_dt", "positivity" or "target"), and its
     /// first stage's ``c_max`` (largest sound speed), ``c_geom`` (the geometric constant C
-    /// measured on the particles), ``w_max`` (largest |v − v0|) and ``dt_positivity`` (the
+    /// measured on the particles; None unless the step rule reads it: the geometric rule
+    /// without ``geometric_constant = "lattice"``), ``w_max`` (largest |v − v0|) and ``dt_positivity`` (the
     /// positivity limit that caps the next step).
     #[getter]
     fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {

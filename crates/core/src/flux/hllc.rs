@@ -231,7 +231,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
         if norm == 0.0 {
             return PairFlux::zero();
         }
-        let n = a / norm;
+        let n = a * (1.0 / norm);
         let (left, right) = self.reconstruct::<E, D>(fields, scratch, i, j, rij);
         let lambda0 = 0.5 * (fields.v0[i] + fields.v0[j]).dot(&n);
         let (mass, momentum) = hllc_ale(eos, &left, &right, &n, lambda0);

@@ -105,7 +105,10 @@ pub fn symmetric_eigen<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) 
 fn symmetric_eigen_2<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
     let (a, b, d) = (m[(0, 0)], 0.5 * (m[(0, 1)] + m[(1, 0)]), m[(1, 1)]);
     let mean = 0.5 * (a + d);
-    let radius = (0.5 * (a - d)).hypot(b);
+    // √(x² + y²) rather than libm's hypot (2 % of a step): the entries are O(1), far from
+    // overflow.
+    let half = 0.5 * (a - d);
+    let radius = (half * half + b * b).sqrt();
     let (low, high) = (mean - radius, mean + radius);
     // Rows of M − λ_low I: (a − λ, b) and (b, d − λ); the eigenvector is perpendicular to them.
     let (u, w) = if (a - low).abs() >= (d - low).abs() {
@@ -113,7 +116,7 @@ fn symmetric_eigen_2<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
     } else {
         (d - low, -b)
     };
-    let norm = u.hypot(w);
+    let norm = (u * u + w * w).sqrt();
     let (u, w) = if norm > 0.0 {
         (u / norm, w / norm)
     } else if a <= d {

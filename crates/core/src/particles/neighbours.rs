@@ -34,9 +34,10 @@ pub struct Neighbour<const D: usize> {
     pub w: f64,
     /// Index j.
     pub j: u32,
-    /// For a fluid–fluid pair, its value's place in the [`PairSlots`]: in this chunk's slots
-    /// if j > i, else in j's chunk's (u32::MAX for a pair with a wall). It fills the padding
-    /// after `j`, so it costs no memory.
+    /// For a fluid–fluid pair with j > i, its value's place in this chunk's [`PairSlots`]; with
+    /// j < i, where the pair's candidate sits in j's chunk, whose link holds that place
+    /// (u32::MAX for a pair with a wall). It fills the padding after `j`, so it costs no
+    /// memory.
     slot: u32,
 }
 
@@ -376,8 +377,9 @@ impl<const D: usize> NeighbourList<D> {
         self.pairs.resize(chunks, 0);
         let near = &mut self.candidates;
         // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept (and
-        // noted in its candidate's link), a lower one first holds where its pair's candidate
-        // sits in the partner's chunk.
+        // noted in its candidate's link), a lower one holds where its pair's candidate sits in
+        // the partner's chunk, whose link then gives the slot (read in `for_each_pair`: a
+        // second pass rewriting every row to resolve it cost more than the lookup).
         (&mut self.rows, &mut self.pairs)
             .into_par_iter()
             .zip(near.rows.par_iter().zip(near.link.par_iter_mut()))
@@ -434,24 +436,6 @@ impl<const D: usize> NeighbourList<D> {
                 *pairs = own as usize;
                 trim(&mut rows.entries);
             });
-        // A lower entry's slot is the rank its pair got in the partner's chunk, now noted at
-        // the pair's upper candidate there.
-        let link = &self.candidates.link;
-        self.rows.par_iter_mut().enumerate().for_each(|(c, chunk)| {
-            for k in 0..chunk.wall.len() {
-                let i = c * CHUNK + k;
-                if i >= fluid {
-                    break;
-                }
-                let row = chunk.start[k] as usize..chunk.wall[k] as usize;
-                for nb in &mut chunk.entries[row] {
-                    let j = nb.j as usize;
-                    if j < i {
-                        nb.slot = link[j / CHUNK][nb.slot as usize];
-                    }
-                }
-            }
-        });
     }
 
     /// The cell search for the candidate lists: every j within (1 + SKIN) `radius` of i.
@@ -574,8 +558,13 @@ impl<const D: usize> NeighbourList<D> {
         for nb in &chunk.entries[from..to] {
             let j = nb.j as usize;
             let lower = j > i;
-            let owner = if lower { c } else { j / CHUNK };
-            f(nb, slots.chunks[owner][nb.slot as usize], lower);
+            let (owner, slot) = if lower {
+                (c, nb.slot)
+            } else {
+                let owner = j / CHUNK;
+                (owner, self.candidates.link[owner][nb.slot as usize])
+            };
+            f(nb, slots.chunks[owner][slot as usize], lower);
         }
     }
 

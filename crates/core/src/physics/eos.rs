@@ -52,6 +52,11 @@ impl Exponent {
 /// routine's order, so the results are the same to the bit.
 #[inline(always)]
 fn powi(mut x: f64, n: i32) -> f64 {
+    // Tait's γ = 7 needs the cube ((γ − 1)/2, twice per MUSCL-HLLC pair): straight-line, in the
+    // loop's order.
+    if n == 3 {
+        return x * (x * x);
+    }
     let mut b = n.unsigned_abs();
     let mut r = 1.0;
     loop {
@@ -77,11 +82,28 @@ pub struct Tait {
     gamma: Exponent,
     /// γ − 1, the exponent of the enthalpy (evaluated per particle and stage by γ-SPH-ALE).
     gamma_minus_one: Exponent,
+    /// (γ − 1)/2 where it is a whole number (γ = 7: 3). Then, with q = (ρ/ρ0)^((γ−1)/2),
+    /// (ρ/ρ0)^γ = q² ρ/ρ0 and c = c0 q (c² = γB(ρ/ρ0)^γ/ρ = c0²(ρ/ρ0)^(γ−1)): the sound speed
+    /// without a square root or a division, which MUSCL-HLLC needs twice per pair.
+    half: Option<i32>,
     background: f64,
     b: f64,
 }
 
 impl Tait {
+    /// (ρ/ρ0)^γ, and c where `half` gives it for free.
+    #[inline(always)]
+    fn powers(&self, rho: f64) -> (f64, Option<f64>) {
+        let x = rho / self.rho0;
+        match self.half {
+            Some(n) => {
+                let q = powi(x, n);
+                (q * q * x, Some(self.c0 * q.abs()))
+            }
+            None => (self.gamma.pow(x), None),
+        }
+    }
+
     /// Tait law with reference density `rho0`, sound speed `c0` at ρ0, exponent `gamma` and
     /// background pressure `background` (0 for free surfaces, docs/theory.md §3.4).
     pub fn new(rho0: f64, c0: f64, gamma: f64, background: f64) -> Self {
@@ -90,6 +112,9 @@ impl Tait {
             c0,
             gamma: Exponent::new(gamma),
             gamma_minus_one: Exponent::new(gamma - 1.0),
+            half: Exponent::new(0.5 * (gamma - 1.0))
+                .integer
+                .filter(|&n| n >= 0),
             background,
             b: rho0 * c0 * c0 / gamma,
         }
@@ -99,7 +124,7 @@ impl Tait {
 impl EquationOfState for Tait {
     #[inline]
     fn pressure(&self, rho: f64) -> f64 {
-        self.b * (self.gamma.pow(rho / self.rho0) - 1.0) + self.background
+        self.b * (self.powers(rho).0 - 1.0) + self.background
     }
     #[inline]
     fn sound_speed(&self, rho: f64) -> f64 {
@@ -108,9 +133,12 @@ impl EquationOfState for Tait {
     #[inline]
     fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
         // c² = γ B (ρ/ρ0)^γ / ρ reuses the power already needed for p.
-        let s = self.gamma.pow(rho / self.rho0);
+        let (s, c) = self.powers(rho);
         let p = self.b * (s - 1.0) + self.background;
-        (p, (self.gamma.value * self.b * s / rho).sqrt())
+        (
+            p,
+            c.unwrap_or_else(|| (self.gamma.value * self.b * s / rho).sqrt()),
+        )
     }
     fn density(&self, p: f64) -> Option<f64> {
         let base = 1.0 + (p - self.background) / self.b;

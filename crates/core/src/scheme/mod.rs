@@ -29,8 +29,9 @@ use std::marker::PhantomData;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StageInfo {
     /// The geometric constant C = h max_i Σ_j ω_j |∇W_ij| measured on this stage's particles
-    /// (docs/theory.md (2.8), used in (9.5)).
-    pub c_geom: f64,
+    /// (docs/theory.md (2.8), used in (9.5)), where the step rule reads it: a square root per
+    /// pair that no other rule or stage needs.
+    pub c_geom: Option<f64>,
     /// The speed of the flux's explicit dissipation that the step must resolve (βU of the γ
     /// flux's velocity-residual term; 0 for the other fluxes, docs/theory.md §9.3).
     pub dissipation_speed: f64,
@@ -158,7 +159,8 @@ where
 
     /// Evaluates L(state) into `rates`. `dt_rule` picks the step size from the stage's
     /// extremes before the fluxes are computed (the γ terms need it, docs/theory.md §1.6); the
-    /// chosen Δt is returned with them. `scratch` is the flux's own per-particle data.
+    /// chosen Δt is returned with them; it reads [`StageInfo::c_geom`] only if `measure_c`.
+    /// `scratch` is the flux's own per-particle data.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate(
         &self,
@@ -168,6 +170,7 @@ where
         ws: &mut Workspace<D>,
         scratch: &mut F::Scratch,
         rates: &mut Rates<D>,
+        measure_c: bool,
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64) {
         if self.walls.mirrors.is_empty() {
@@ -179,6 +182,7 @@ where
                 ws,
                 scratch,
                 rates,
+                measure_c,
                 dt_rule,
             );
         }
@@ -187,7 +191,7 @@ where
         let mut extended = std::mem::take(&mut ws.extended);
         walls.with_ghosts(&self.walls, state, self.kernel.support(), &mut extended);
         let out = self.evaluate_with(
-            &extended, &walls, domain, transport, ws, scratch, rates, dt_rule,
+            &extended, &walls, domain, transport, ws, scratch, rates, measure_c, dt_rule,
         );
         rates.resize(state.len(), E::MIXTURE);
         (ws.walls, ws.extended) = (walls, extended);
@@ -235,6 +239,7 @@ where
         ws: &mut Workspace<D>,
         scratch: &mut F::Scratch,
         rates: &mut Rates<D>,
+        measure_c: bool,
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64) {
         let n = state.len();
@@ -257,11 +262,11 @@ where
             });
         }
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
-        let c_geom = self.gradients(state, ws, 0..n, fluid, false);
+        let c_geom = self.gradients(state, ws, 0..n, fluid, false, measure_c);
         if walls.has_ghosts() {
             // A ghost takes its source's B mirrored, and its slopes with that B.
             walls.mirror_renormalisation(&mut ws.fields);
-            self.gradients(state, ws, walls.ghost_start()..n, fluid, true);
+            self.gradients(state, ws, walls.ghost_start()..n, fluid, true, false);
         }
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
@@ -281,7 +286,7 @@ where
             .map(|i| (f.c[i], (f.v[i] - f.v0[i]).norm()))
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         let mut info = StageInfo {
-            c_geom,
+            c_geom: measure_c.then_some(c_geom),
             dissipation_speed: self.flux.dissipation_speed(&ws.fields),
             dt_rho: f64::INFINITY,
             c_max,
@@ -347,8 +352,8 @@ where
     /// For the particles in `range`, in one pass over their rows: E_i = Σ_j ω_j ∇W_ij ⊗
     /// (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (docs/theory.md (2.4), (2.6)); the
     /// renormalised gradients D^R ρ and D^R v (docs/theory.md (2.5), §4.2; only for fluxes that
-    /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included). Returns
-    /// C = h max_i Σ_j ω_j |∇W_ij| over `range`.
+    /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included). With
+    /// `measure_c`, returns C = h max_i Σ_j ω_j |∇W_ij| over `range` (else 0).
     /// With `b_given` B, λ and the normal are kept as they are (a ghost's, set from its source)
     /// and only the slopes and the divergence are computed with that B. Across a two-fluid
     /// interface (both of the first `fluid` particles, different Y) of a flux whose contact
@@ -360,6 +365,7 @@ where
         range: std::ops::Range<usize>,
         fluid: usize,
         b_given: bool,
+        measure_c: bool,
     ) -> f64 {
         let nl = &ws.neighbours;
         let f = &mut ws.fields;
@@ -407,7 +413,10 @@ where
                 let g = nb.grad() * omega[j];
                 // ∇W ⊗ (x_j − x_i) = −∇W ⊗ r_ij.
                 e -= g * nb.rij.transpose();
-                c += omega[j] * nb.grad().norm();
+                // Loop-invariant: the branch costs nothing, the square root it skips does.
+                if measure_c {
+                    c += omega[j] * nb.grad().norm();
+                }
                 sum += omega[j] * nb.w;
                 if grads {
                     sr += g * (rho[j] - rho[i]);

@@ -27,6 +27,7 @@ pub trait Engine<const D: usize>: Send + Sync {
         domain: &Domain<D>,
         transport: &dyn TransportVelocity<D>,
         rates: &mut Rates<D>,
+        measure_c: bool,
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64);
     /// Scratch space of the last evaluation (neighbours, fields).
@@ -76,6 +77,7 @@ where
         domain: &Domain<D>,
         transport: &dyn TransportVelocity<D>,
         rates: &mut Rates<D>,
+        measure_c: bool,
         dt_rule: &mut dyn FnMut(&StageInfo) -> f64,
     ) -> (StageInfo, f64) {
         self.scheme.evaluate(
@@ -85,6 +87,7 @@ where
             &mut self.workspace,
             &mut self.scratch,
             rates,
+            measure_c,
             dt_rule,
         )
     }
@@ -454,6 +457,7 @@ impl<const D: usize> Simulation<D> {
             domain,
             transport,
             &mut self.first_rates,
+            choice.reads_measured_constant(),
             &mut |info| {
                 let (dt, which, l) = choice.choose(info);
                 (limit, lands) = (which, l);
@@ -469,7 +473,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
             dt,
             |s, r| {
-                engine.evaluate(s, domain, transport, r, &mut |_| dt);
+                engine.evaluate(s, domain, transport, r, false, &mut |_| dt);
                 evaluations += 1;
                 pairs += engine.workspace().neighbours.pair_count() as u64;
             },

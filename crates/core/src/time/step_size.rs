@@ -90,12 +90,17 @@ pub struct StepChoice {
 }
 
 impl StepChoice {
-    /// C of the geometric rule at this stage.
+    /// Whether the step is set from the C measured on the stage's particles (the geometric rule
+    /// without `lattice_rule`), which the stage then measures.
+    pub fn reads_measured_constant(&self) -> bool {
+        self.control.rule == StepRule::Geometric && !self.control.lattice_rule
+    }
+
+    /// C of the geometric rule at this stage: the measured one where the stage has it.
     fn geometric_constant(&self, info: &StageInfo) -> f64 {
-        if self.control.lattice_rule {
-            self.control.lattice_constant
-        } else {
-            info.c_geom.max(1e-300)
+        match info.c_geom {
+            Some(c) if !self.control.lattice_rule => c.max(1e-300),
+            _ => self.control.lattice_constant,
         }
     }
 

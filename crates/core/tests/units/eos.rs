@@ -35,8 +35,21 @@ fn check_consistency<E: EquationOfState>(eos: &E, rho: f64) {
 
 proptest! {
     #[test]
-    fn tait_round_trips(rho in 800.0f64..1300.0, gamma in prop::sample::select(vec![7.0, 7.15, 1.0 + 1e-3 + 3.0]), pb in 0.0f64..1e5) {
+    fn tait_round_trips(rho in 800.0f64..1300.0, gamma in prop::sample::select(vec![7.0, 7.15, 5.0, 3.0, 1.4, 1.0 + 1e-3 + 3.0]), pb in 0.0f64..1e5) {
         check_consistency(&Tait::new(1000.0, 30.0, gamma, pb), rho);
+    }
+    /// c = c0 (ρ/ρ0)^((γ−1)/2), taken without a square root where (γ − 1)/2 is whole, is
+    /// √(γB(ρ/ρ0)^γ/ρ) to round-off, for whole and fractional half-exponents alike.
+    #[test]
+    fn tait_sound_speed_is_the_root_of_its_definition(rho in 1.0f64..3000.0, gamma in prop::sample::select(vec![7.0, 5.0, 3.0, 1.0, 7.15, 1.4])) {
+        let (rho0, c0) = (1000.0, 30.0);
+        let eos = Tait::new(rho0, c0, gamma, 0.0);
+        let b = rho0 * c0 * c0 / gamma;
+        let root = (gamma * b * (rho / rho0).powf(gamma) / rho).sqrt();
+        let (p, c) = eos.pressure_and_sound_speed(rho);
+        prop_assert!((c - root).abs() <= 1e-13 * root, "γ {gamma}: c {c} vs {root}");
+        prop_assert_eq!(p, eos.pressure(rho));
+        prop_assert_eq!(c, eos.sound_speed(rho));
     }
     #[test]
     fn linear_round_trips(rho in 500.0f64..1500.0, p0 in -1e4f64..1e4) {

@@ -20,7 +20,7 @@ fn choice(rule: StepRule, dt_rho: f64, remaining: f64) -> StepChoice {
 
 fn info(dissipation_speed: f64) -> StageInfo {
     StageInfo {
-        c_geom: 4.0,
+        c_geom: Some(4.0),
         dissipation_speed,
         dt_rho: f64::INFINITY,
         c_max: 10.0,
@@ -38,7 +38,11 @@ fn the_smallest_limit_sets_the_step_and_is_named() {
     // The measured C = 4 instead of the lattice's 2.
     let mut measured = choice(StepRule::Geometric, inf, 1.0);
     measured.control.lattice_rule = false;
+    assert!(measured.reads_measured_constant());
     assert_eq!(measured.choose(&info(0.0)).0, 1.25e-3);
+    // Only that rule has the stage measure C.
+    assert!(!choice(StepRule::Geometric, inf, 1.0).reads_measured_constant());
+    assert!(!choice(StepRule::Courant, inf, 1.0).reads_measured_constant());
     let (dt, _, _) = choice(StepRule::Courant, inf, 1.0).choose(&info(0.0));
     assert_eq!(dt, 0.05 / 12.0);
     // βU = 100: 1.5 · 0.1 / (2 · 100) = 7.5e-4.
