@@ -48,10 +48,13 @@ impl Exponent {
 }
 
 /// x^n by repeated squaring, inlined: `f64::powi` with an exponent known only at run time is a
-/// call to compiler-rt's `__powidf2` (3 % of a Tait step). The multiplications come in that
-/// routine's order, so the results are the same to the bit.
+/// call to compiler-rt's `__powidf2` (3 % of a Tait step), and LLVM may even call it where a
+/// branch excluded it (the intrinsic counts as free of side effects, so a branch around it can
+/// become a select: the shifting's n = 4 shortcut still called it for every pair, 2 % of a
+/// step). The multiplications come in that routine's order, so the results are the same to the
+/// bit.
 #[inline(always)]
-fn powi(mut x: f64, n: i32) -> f64 {
+pub(crate) fn powi(mut x: f64, n: i32) -> f64 {
     // Tait's γ = 7 needs the cube ((γ − 1)/2, twice per MUSCL-HLLC pair): straight-line, in the
     // loop's order.
     if n == 3 {
@@ -78,6 +81,8 @@ fn powi(mut x: f64, n: i32) -> f64 {
 #[derive(Clone, Copy, Debug)]
 pub struct Tait {
     rho0: f64,
+    /// 1/ρ0: the power's base ρ/ρ0 by a multiplication (a division stalled the pair flux).
+    inv_rho0: f64,
     c0: f64,
     gamma: Exponent,
     /// γ − 1, the exponent of the enthalpy (evaluated per particle and stage by γ-SPH-ALE).
@@ -94,7 +99,7 @@ impl Tait {
     /// (ρ/ρ0)^γ, and c where `half` gives it for free.
     #[inline(always)]
     fn powers(&self, rho: f64) -> (f64, Option<f64>) {
-        let x = rho / self.rho0;
+        let x = rho * self.inv_rho0;
         match self.half {
             Some(n) => {
                 let q = powi(x, n);
@@ -109,6 +114,7 @@ impl Tait {
     pub fn new(rho0: f64, c0: f64, gamma: f64, background: f64) -> Self {
         Self {
             rho0,
+            inv_rho0: 1.0 / rho0,
             c0,
             gamma: Exponent::new(gamma),
             gamma_minus_one: Exponent::new(gamma - 1.0),

@@ -4,6 +4,7 @@
 use super::{TransportInput, TransportVelocity};
 use crate::Vector;
 use crate::particles::neighbours::Neighbour;
+use crate::physics::eos::powi;
 use rayon::prelude::*;
 
 /// The volume V_j a neighbour counts with in the shifting sum.
@@ -104,12 +105,12 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
             let term = |nb: &Neighbour<D>| {
                 let ratio = nb.w / self.w_reference;
                 let volume = W::volume(input.omega, nb.j as usize, self.reference_volume);
-                // The default n = 4 inline: `powi` with a run-time exponent is a library call.
+                // The default n = 4 inline; not `f64::powi`, a library call (physics::eos::powi).
                 let power = if self.exponent == 4 {
                     let r2 = ratio * ratio;
                     r2 * r2
                 } else {
-                    ratio.powi(self.exponent)
+                    powi(ratio, self.exponent)
                 };
                 nb.grad() * (volume * (1.0 + self.r * power))
             };
