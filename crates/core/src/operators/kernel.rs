@@ -10,6 +10,11 @@ pub trait Kernel: Copy + Send + Sync + 'static {
     fn shape(q: f64) -> f64;
     /// dw/dq; zero for q ≥ 2.
     fn shape_derivative(q: f64) -> f64;
+    /// (1/q) dw/dq, which the neighbour rows store for every pair: a polynomial where dw/dq
+    /// has a factor q (the Wendland kernels), so that no division is needed.
+    fn shape_derivative_over_q(q: f64) -> f64 {
+        Self::shape_derivative(q) / q
+    }
     /// Normalisation α_d such that ∫ α_d h^{-d} w(|x|/h) dx = 1 in dimension `d`.
     fn normalisation(d: usize) -> f64;
 }
@@ -45,6 +50,13 @@ impl Kernel for WendlandC2 {
         let a = 1.0 - 0.5 * q;
         -5.0 * q * a * a * a
     }
+    fn shape_derivative_over_q(q: f64) -> f64 {
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let a = 1.0 - 0.5 * q;
+        -5.0 * a * a * a
+    }
     fn normalisation(d: usize) -> f64 {
         match d {
             1 => 3.0 / 4.0,
@@ -71,6 +83,14 @@ impl Kernel for WendlandC4 {
         let a = 1.0 - 0.5 * q;
         let a5 = a * a * a * a * a;
         -14.0 / 3.0 * q * (1.0 + 2.5 * q) * a5
+    }
+    fn shape_derivative_over_q(q: f64) -> f64 {
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let a = 1.0 - 0.5 * q;
+        let a5 = a * a * a * a * a;
+        -14.0 / 3.0 * (1.0 + 2.5 * q) * a5
     }
     fn normalisation(d: usize) -> f64 {
         match d {
@@ -103,6 +123,16 @@ impl Kernel for CubicSpline {
             0.0
         }
     }
+    fn shape_derivative_over_q(q: f64) -> f64 {
+        if q < 1.0 {
+            -3.0 + 2.25 * q
+        } else if q < 2.0 {
+            let a = 2.0 - q;
+            -0.75 * a * a / q
+        } else {
+            0.0
+        }
+    }
     fn normalisation(d: usize) -> f64 {
         match d {
             1 => 2.0 / 3.0,
@@ -118,6 +148,7 @@ pub struct SmoothingKernel<K: Kernel, const D: usize> {
     h: f64,
     inv_h: f64,
     value_factor: f64,
+    /// α_d h^{-d-2}: (1/r) dW/dr = this × (1/q) dw/dq.
     gradient_factor: f64,
     _kernel: std::marker::PhantomData<K>,
 }
@@ -131,7 +162,7 @@ impl<K: Kernel, const D: usize> SmoothingKernel<K, D> {
             h,
             inv_h: 1.0 / h,
             value_factor: alpha / hd,
-            gradient_factor: alpha / (hd * h),
+            gradient_factor: alpha / (hd * h * h),
             _kernel: std::marker::PhantomData,
         }
     }
@@ -158,7 +189,8 @@ impl<K: Kernel, const D: usize> SmoothingKernel<K, D> {
         if r <= 0.0 {
             return 0.0;
         }
-        self.gradient_factor * K::shape_derivative(r * self.inv_h) / r
+        // (1/r) dW/dr = α_d h^{-d-1} w'(q) / (q h): no division by r per pair.
+        self.gradient_factor * K::shape_derivative_over_q(r * self.inv_h)
     }
 
     /// ∇_{x_i} W(x_i − x_j) for `rij` = x_i − x_j; it points from i towards j.

@@ -63,6 +63,17 @@ fn check_derivative<K: Kernel>() {
     }
     assert_eq!(K::shape(2.0), 0.0);
     assert_eq!(K::shape_derivative(2.0), 0.0);
+    assert_eq!(K::shape_derivative_over_q(2.0), 0.0);
+    // The division-free (1/q) dw/dq the rows store.
+    for i in 1..=250 {
+        let q = i as f64 * 0.008;
+        let (over, direct) = (K::shape_derivative_over_q(q), K::shape_derivative(q) / q);
+        assert!(
+            (over - direct).abs() <= 1e-13 * direct.abs().max(1.0),
+            "{} at q={q}: {over} vs {direct}",
+            K::NAME
+        );
+    }
 }
 
 #[test]
