@@ -25,7 +25,9 @@ pub struct RiemannState<const D: usize> {
 /// along unit normal `n`, through an interface moving at normal speed `lambda0`
 /// (docs/theory.md (4.8)–(4.9), (4.2)). Wave speeds: the simple bounds of Davis (1988),
 /// S_L = min(u_L − c_L, u_R − c_R), S_R = max(u_L + c_L, u_R + c_R), docs/theory.md (4.6).
-#[inline]
+// Inlined into the pair flux: as a call it kept the states in memory and the divisions' latency
+// could not overlap the reconstruction.
+#[inline(always)]
 pub fn hllc_ale<E: Material, const D: usize>(
     eos: &E,
     left: &RiemannState<D>,
