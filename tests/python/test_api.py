@@ -168,8 +168,8 @@ def test_steering_setters():
 def test_last_step_names_the_limit_that_set_it():
     """The geometric rule with the measured C (on a lattice the lattice value, 2.07 for
     Wendland C2 at h/Δx 1.33; larger on a jittered set) or, with `geometric_constant =
-    "lattice"`, 2.07 whatever the set (and none measured); then the β term's limit 1.5 h/(C βU) once βU is large
-    (docs/theory.md §2.6, §9.3)."""
+    "lattice"`, 2.07 whatever the set (and none measured); then the β term's limit
+    1.5 h/(C βU) once βU is large (docs/theory.md §2.6, §9.3)."""
     h, c_geom = 1.33 * 0.1, 2.07
     sim = sphale.Simulation(sphale.Case.from_dict(dict(BOX, scheme={"flux": "gamma"})))
     assert sim.last_step is None

@@ -260,8 +260,8 @@ impl PySimulation {
     /// "dissipation", "gravity", "viscosity", "max_dt", "positivity" or "target"), and its
     /// first stage's ``c_max`` (largest sound speed), ``c_geom`` (the geometric constant C
     /// measured on the particles; None unless the step rule reads it: the geometric rule
-    /// without ``geometric_constant = "lattice"``), ``w_max`` (largest |v − v0|) and ``dt_positivity`` (the
-    /// positivity limit that caps the next step).
+    /// without ``geometric_constant = "lattice"``), ``w_max`` (largest |v − v0|) and
+    /// ``dt_positivity`` (the positivity limit that caps the next step).
     #[getter]
     fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(r) = self.with(|st| Ok(with_simulation!(&st.sim, s => s.last_step())))? else {

@@ -379,7 +379,8 @@ impl<const D: usize> NeighbourList<D> {
         // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept (and
         // noted in its candidate's link), a lower one holds where its pair's candidate sits in
         // the partner's chunk, whose link then gives the slot (read in `for_each_pair`: a
-        // second pass rewriting every row to resolve it cost more than the lookup).
+        // second pass rewriting every row to resolve it took more instructions than the
+        // lookup, docs/performance.md).
         (&mut self.rows, &mut self.pairs)
             .into_par_iter()
             .zip(near.rows.par_iter().zip(near.link.par_iter_mut()))
