@@ -32,6 +32,11 @@ impl<const D: usize> Domain<D> {
         d
     }
 
+    /// Whether some axis is periodic.
+    pub fn has_periodic_axis(&self) -> bool {
+        self.periodic.contains(&true)
+    }
+
     /// Brings a position back into [min, max) along periodic axes.
     #[inline]
     pub fn wrap(&self, mut x: Vector<D>) -> Vector<D> {

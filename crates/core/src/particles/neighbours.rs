@@ -50,8 +50,11 @@ impl<const D: usize> Neighbour<D> {
 }
 
 /// Particles per chunk of rows: small enough that both threads get many chunks, large
-/// enough that a chunk's row offsets and entries are long contiguous runs.
-const CHUNK: usize = 256;
+/// enough that a chunk's row offsets and entries are long contiguous runs. The passes over
+/// rows hand rayon one chunk per task (`with_max_len`): its default splitting leaves a few
+/// large leaves, and where fluid rows and cheap wall rows share a pass one thread idled
+/// through the end of it (per-thread samples 58/42 % in the pair-flux pass).
+pub(crate) const CHUNK: usize = 256;
 
 /// The skin of the candidate lists as a fraction of the search radius. Candidates are the
 /// particles within (1 + SKIN) × radius at the last cell search; they stay valid until some
@@ -366,11 +369,30 @@ impl<const D: usize> NeighbourList<D> {
         fluid: usize,
         kernel: impl Fn(f64) -> (f64, f64) + Sync,
     ) {
-        let n = x.len();
-        self.len = n;
+        self.len = x.len();
         if !self.candidates.cover(x, domain, radius, fluid) {
             self.search(x, domain, radius, fluid);
         }
+        // Without periodic axes a separation is its own minimum image: that filter is compiled
+        // without the per-axis tests, which cost 2.6 % of a dam-break step's instructions.
+        if domain.has_periodic_axis() {
+            self.filter(x, radius, fluid, |d| domain.minimum_image(d), kernel);
+        } else {
+            self.filter(x, radius, fluid, |d| d, kernel);
+        }
+    }
+
+    /// The rows of [`NeighbourList::build`] from the candidates, `image` giving the minimum
+    /// image of a separation.
+    fn filter(
+        &mut self,
+        x: &[Vector<D>],
+        radius: f64,
+        fluid: usize,
+        image: impl Fn(Vector<D>) -> Vector<D> + Sync,
+        kernel: impl Fn(f64) -> (f64, f64) + Sync,
+    ) {
+        let n = x.len();
         let r2 = radius * radius;
         let chunks = n.div_ceil(CHUNK);
         self.rows.resize_with(chunks, Rows::default);
@@ -385,6 +407,7 @@ impl<const D: usize> NeighbourList<D> {
             .into_par_iter()
             .zip(near.rows.par_iter().zip(near.link.par_iter_mut()))
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, ((rows, pairs), (cand, link)))| {
                 rows.clear();
                 // A first fill reserves for every candidate and is trimmed after, instead of
@@ -404,7 +427,7 @@ impl<const D: usize> NeighbourList<D> {
                     let row = cand.entries[from..to].iter().zip(&mut link[from..to]);
                     for (e, (&j, link)) in (from..).zip(row) {
                         let ju = j as usize;
-                        let rij = domain.minimum_image(xi - x[ju]);
+                        let rij = image(xi - x[ju]);
                         let d2 = rij.norm_squared();
                         if d2 >= r2 {
                             continue;
@@ -455,6 +478,7 @@ impl<const D: usize> NeighbourList<D> {
             .rows
             .par_iter_mut()
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, rows)| {
                 rows.clear();
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
@@ -494,6 +518,7 @@ impl<const D: usize> NeighbourList<D> {
             .par_iter_mut()
             .zip(rows.par_iter())
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, (link, chunk))| {
                 link.clear();
                 link.resize(chunk.entries.len(), u32::MAX);
@@ -530,6 +555,7 @@ impl<const D: usize> NeighbourList<D> {
             .par_iter_mut()
             .zip(self.rows.par_iter())
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, (out, chunk))| {
                 out.clear();
                 out.reserve(self.pairs[c] + self.pairs[c] / 64);

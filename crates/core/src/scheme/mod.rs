@@ -15,7 +15,7 @@ use crate::boundary::walls::{Walls, wall_gradient};
 use crate::flux::{NumericalFlux, PairFlux};
 use crate::operators::kernel::AnyKernel;
 use crate::operators::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
-use crate::particles::neighbours::{NeighbourList, PairSlots};
+use crate::particles::neighbours::{CHUNK, NeighbourList, PairSlots};
 use crate::physics::mixture::Material;
 use crate::physics::viscosity::Viscosity;
 use crate::scheme::fields::Fields;
@@ -275,7 +275,7 @@ where
                 omega: &state.omega,
                 neighbours: &ws.neighbours,
             },
-            &mut v0,
+            &mut v0[..fluid],
         );
         // Walls stay where they are.
         v0[fluid..].fill(Vector::<D>::zeros());
@@ -448,9 +448,11 @@ where
             *shepard = sum;
             (h * c, *b * sr, grad_v)
         };
+        // Fluid rows cost more than wall rows: tasks of a chunk (see `CHUNK`).
         if grads {
             per_particle
                 .zip(slopes)
+                .with_max_len(CHUNK)
                 .map(|((k, ((ln, bd), shepard)), (gr, gv))| {
                     let (c, r, v) = one(start + k, ln, bd, shepard);
                     (*gr, *gv) = (r, v);
@@ -459,6 +461,7 @@ where
                 .reduce(|| 0.0, f64::max)
         } else {
             per_particle
+                .with_max_len(CHUNK)
                 .map(|(k, ((ln, bd), shepard))| one(start + k, ln, bd, shepard).0)
                 .reduce(|| 0.0, f64::max)
         }

@@ -27,7 +27,7 @@ pub struct TransportInput<'a, const D: usize> {
 pub trait TransportVelocity<const D: usize>: Send + Sync {
     /// Name in case files and output.
     fn name(&self) -> &'static str;
-    /// Writes v0_i for every particle into `v0`.
+    /// Writes v0_i of the first `v0.len()` particles, the fluid ones (walls do not move).
     fn compute(&self, input: &TransportInput<'_, D>, v0: &mut [Vector<D>]);
 }
 
@@ -44,7 +44,7 @@ impl<const D: usize> TransportVelocity<D> for Lagrangian {
         "lagrangian"
     }
     fn compute(&self, input: &TransportInput<'_, D>, v0: &mut [Vector<D>]) {
-        v0.copy_from_slice(&input.fields.v);
+        v0.copy_from_slice(&input.fields.v[..v0.len()]);
     }
 }
 

@@ -115,8 +115,7 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
                 nb.grad() * (volume * (1.0 + self.r * power))
             };
             let mut sum = Vector::<D>::zeros();
-            // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off
-            // (a wall particle's row holds only its fluid side).
+            // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off.
             let mut cut_off = f.shepard[i] < CUT_OFF;
             for nb in nl.fluid_neighbours(i) {
                 sum += term(nb);
