@@ -21,11 +21,12 @@ particle-evaluations/s, pair interactions/s, peak resident memory and the case's
                    their points with T = t √(2g/a) ≤ 2.7 (t ≤ 0.3 s)
   dam_break_tank   the tank impact's surge front before the impact (T = t √(g/H) ≤ 2.3)
                    against TrixiParticles' converged H/Δx = 400 run (WCSPH): mean |x_f − x_ref|/H
-                   over its samples, a convergence measure (PySPH has no run of this scene)
+                   over its samples, a convergence measure
 
 PySPH (scripts/peers/pysph_install.sh builds it into target/peers/pysph on first use) runs its
 own examples on the same scenes at matched resolutions: `taylor_green` with EDAC, its best
-scheme there, and `dam_break_2d` with WCSPH; the same error measures are taken from its output.
+scheme there, and `dam_break_2d` with WCSPH, on its own scene and on the tank's
+(scripts/peers/pysph_run.py); the same error measures are taken from its output.
 Output in OUT (default target/bench): bench.csv, bench.md (the table) and one log-log PNG of
 error against wall time per case. The machine is shared: quote ratios from one run.
 
@@ -64,6 +65,9 @@ LADDER = {
     "dam_break_pysph": ([0.04, 0.02, 0.01], [0.04, 0.02]),  # Δx [m]
     "dam_break_tank": ([10, 20, 40, 80], [20, 40]),  # H/Δx
 }
+# The PySPH example run on each case's scene (scripts/peers/pysph_run.py).
+PEER_CASES = {"taylor_green": "taylor_green", "dam_break_pysph": "dam_break_2d",
+              "dam_break_tank": "dam_break_tank"}
 TRIXI_REF = ROOT / "docs" / "validation" / "data" / "trixiparticles_wcsph_400_dambreak2d.csv"
 # The tank impact's front is compared up to here (the front reaches the wall at T ≈ 2.36).
 TANK_T_END = 2.3
@@ -219,7 +223,7 @@ def run_pysph(name, res, threads):
     py = peer_python()
     out = ROOT / "target" / "bench" / "pysph" / f"{name}_{res}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
-    case = {"taylor_green": "taylor_green", "dam_break_pysph": "dam_break_2d"}[name]
+    case = PEER_CASES[name]
     # A passive OpenMP wait: with libgomp's spinning default PySPH's 2-thread runs are several
     # times slower whenever anything else runs on a 2-core machine.
     subprocess.run([str(py), str(ROOT / "scripts" / "peers" / "pysph_run.py"), case, str(out),
@@ -229,6 +233,9 @@ def run_pysph(name, res, threads):
     r = json.loads(out.read_text())
     if name == "taylor_green":
         error = r["errors"]["l1_speed"]
+    elif name == "dam_break_tank":
+        t, z = zip(*r["front"])
+        error = tank_front_error(t, z, r["resolution"]["dx"])
     else:
         t, z = zip(*r["front"])
         error = ko_front_error(t, z)
@@ -244,7 +251,7 @@ def plan(cases, quick, full_cases, peer):
         for res in short if quick and name not in full_cases else full:
             for flux in FLUXES:
                 points.append(dict(case=name, code="sphale", scheme=flux, resolution=res))
-            if peer and name in ("taylor_green", "dam_break_pysph"):
+            if peer and name in PEER_CASES:
                 scheme = "edac" if name == "taylor_green" else "wcsph"
                 points.append(dict(case=name, code="pysph", scheme=scheme, resolution=res))
     return points

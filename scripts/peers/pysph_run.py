@@ -13,6 +13,14 @@ CASE
                 file against u = -U e^{bt} cos2πx sin2πy, v = U e^{bt} sin2πx cos2πy,
                 b = -8π²ν, ν = 0.01; plus the example's own l1 (results.npz, from its
                 post_process) unless --no-post.
+  dam_break_tank  the same example and scheme on sphale's tank-impact scene
+                (cases/dam_break_tank.toml): a column 2H wide and H = 0.6 m high against the
+                left wall of a tank 5.366 H long, c0 = 10 √(2gH), h = 1.33 Δx, R = --res
+                = H/Δx (default 40), tf default 0.5688 s (t √(g/H) = 2.3, just before the
+                impact). The example's module-level scene (column, tank, c0) is replaced
+                before the application is built, and the particles are placed as sphale
+                places them: fluid centres at (k + ½) Δx from the walls' faces, four wall
+                layers at (k + ½) Δx behind them. Output: the front as for dam_break_2d.
   dam_break_2d  pysph.examples.dam_break_2d, its WCSPH scheme (PEC integrator, adaptive dt),
                 R = --dx (default 0.02), tf default 0.3. The shipped example takes particle
                 mass and h from its module-level dx = 0.03 whatever --dx says; here they are
@@ -44,7 +52,13 @@ import sys
 import tempfile
 import time
 
-CASES = ('taylor_green', 'dam_break_2d')
+CASES = ('taylor_green', 'dam_break_2d', 'dam_break_tank')
+FRONT_CASES = ('dam_break_2d', 'dam_break_tank')
+# The tank-impact scene (cases/dam_break_tank.toml).
+TANK_H, TANK_WIDTH, TANK_LENGTH, TANK_HEIGHT = 0.6, 1.2, 3.2196, 1.8
+TANK_T_END = 2.3 / (9.81 / 0.6) ** 0.5
+TANK_HDX = 1.33
+WALL_LAYERS = 4
 
 
 def parse_args(argv=None):
@@ -151,7 +165,44 @@ def make_app(case, outdir):
                 pa.h[:] = self.h
             return arrays
 
-    return DamBreak2DMassFixed(fname='dam_break_2d', output_dir=outdir)
+    if case == 'dam_break_2d':
+        return DamBreak2DMassFixed(fname='dam_break_2d', output_dir=outdir)
+
+    # The example reads its scene from module globals when it builds its scheme.
+    db.fluid_column_height, db.fluid_column_width = TANK_H, TANK_WIDTH
+    db.container_width, db.container_height = TANK_LENGTH, TANK_HEIGHT
+    db.vref = np.sqrt(2 * db.g * TANK_H)
+    db.co = 10.0 * db.vref
+    db.B = db.co ** 2 * db.ro / db.gamma
+
+    class TankImpact(db.DamBreak2D):
+        """The example's WCSPH on the tank scene, with sphale's particle placement."""
+
+        def create_particles(self):
+            from pysph.base.utils import get_particle_array
+            d = self.dx
+            nx, ny = int(round(TANK_WIDTH / d)), int(round(TANK_H / d))
+            xf, yf = np.meshgrid((np.arange(nx) + 0.5) * d, (np.arange(ny) + 0.5) * d)
+            # Wall layers behind the floor and both end walls; the floor's rows run under
+            # the corners. The tank's length is not a multiple of every Δx: the far wall
+            # stands at its own position, not on the fluid's lattice.
+            depth = (np.arange(WALL_LAYERS) + 0.5) * d
+            up = (np.arange(int(TANK_HEIGHT / d)) + 0.5) * d
+            n_floor = int(round((TANK_LENGTH + 2 * WALL_LAYERS * d) / d))
+            along = np.linspace(-depth[-1], TANK_LENGTH + depth[-1], n_floor)
+            walls = [np.meshgrid(along, -depth), np.meshgrid(-depth, up),
+                     np.meshgrid(TANK_LENGTH + depth, up)]
+            xw = np.concatenate([w[0].ravel() for w in walls])
+            yw = np.concatenate([w[1].ravel() for w in walls])
+            m = db.ro * d ** 2
+            fluid = get_particle_array(name='fluid', x=xf.ravel(), y=yf.ravel(), h=self.h,
+                                       m=m, rho=db.ro)
+            boundary = get_particle_array(name='boundary', x=xw, y=yw, h=self.h, m=m,
+                                          rho=db.ro)
+            self.scheme.setup_properties([fluid, boundary])
+            return [fluid, boundary]
+
+    return TankImpact(fname='dam_break_tank', output_dir=outdir)
 
 
 def app_args(a, outdir):
@@ -161,12 +212,19 @@ def app_args(a, outdir):
                 '--tf', repr(a.tf if a.tf is not None else 2.0),
                 '--pfreq', str(10 ** 9)]      # only the initial and final dumps
         res = dict(nx=nx, dx=1.0 / nx)
-    else:
+    elif a.case == 'dam_break_2d':
         dx = a.res if a.res is not None else 0.02
         args = ['--scheme', 'wcsph', '--dx', repr(dx),
                 '--tf', repr(a.tf if a.tf is not None else 0.3),
                 '--disable-output']
         res = dict(dx=dx)
+    else:
+        h_over_dx = a.res if a.res is not None else 40
+        dx = TANK_H / h_over_dx
+        args = ['--scheme', 'wcsph', '--dx', repr(dx), '--hdx', repr(TANK_HDX),
+                '--tf', repr(a.tf if a.tf is not None else TANK_T_END),
+                '--disable-output']
+        res = dict(dx=dx, h_over_dx=h_over_dx)
     args += ['-d', outdir, '-q']
     if a.threads > 1:
         args.append('--openmp')
@@ -252,7 +310,7 @@ def main(a):
     m0, h0 = float(fl.m[0]), float(fl.h[0])
     front_t, front_x = [], []
     samp = [0.0]
-    if a.case == 'dam_break_2d':
+    if a.case in FRONT_CASES:
         fluid = next(pa for pa in app.particles if pa.name == 'fluid')
         front_t.append(float(solver.t))
         front_x.append(float(fluid.x.max()))
