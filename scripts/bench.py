@@ -233,12 +233,10 @@ def run_pysph(name, res, threads):
     r = json.loads(out.read_text())
     if name == "taylor_green":
         error = r["errors"]["l1_speed"]
-    elif name == "dam_break_tank":
-        t, z = zip(*r["front"])
-        error = tank_front_error(t, z, r["resolution"]["dx"])
     else:
         t, z = zip(*r["front"])
-        error = ko_front_error(t, z)
+        error = (tank_front_error(t, z, r["resolution"]["dx"]) if name == "dam_break_tank"
+                 else ko_front_error(t, z))
     return dict(particles=r["particles"], steps=r["steps"], evaluations=r["evaluations"],
                 pair_evaluations=None, wall_s=r["solve_s"], error=error, peer_rss_mb=r["peak_rss_mb"])
 

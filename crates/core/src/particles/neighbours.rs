@@ -374,7 +374,7 @@ impl<const D: usize> NeighbourList<D> {
             self.search(x, domain, radius, fluid);
         }
         // Without periodic axes a separation is its own minimum image: that filter is compiled
-        // without the per-axis tests, which cost 2.6 % of a dam-break step's instructions.
+        // without the per-axis tests (−1.6 % of a dam-break step's instructions).
         if domain.has_periodic_axis() {
             self.filter(x, radius, fluid, |d| domain.minimum_image(d), kernel);
         } else {
