@@ -11,7 +11,8 @@ pub struct Fields<const D: usize> {
     pub rho: Vec<f64>,
     /// Velocity v = (ωρv)/(ωρ).
     pub v: Vec<Vector<D>>,
-    /// Transport velocity v0.
+    /// Transport velocity v0. From the gradient pass to the transport model it holds the sum
+    /// that model asks for (crate::transport::TransportVelocity::pair_sum), if any.
     pub v0: Vec<Vector<D>>,
     /// Pressure p(ρ).
     pub p: Vec<f64>,

@@ -2,8 +2,9 @@
 //! monomorphised once per run over equation of state, flux and pair gradient (the kernel is
 //! chosen where the neighbour rows are filled, crate::operators::kernel::AnyKernel).
 //!
-//! Stage flow: neighbours with kernel values → EOS → wall states → E_i, B_i and the slopes in
-//! one pass → v0 → the pair fluxes, summed into each particle's rates as they are computed.
+//! Stage flow: neighbours with kernel values → EOS → wall states → E_i, B_i, the slopes and the
+//! shifting sum in one pass → v0 → the pair fluxes, summed into each particle's rates as they
+//! are computed.
 //! With an antisymmetric pair gradient a pair's flux is computed once, from its lower-index
 //! particle, and the other member takes its negative, so mass and momentum are conserved to
 //! round-off; otherwise each particle computes the fluxes of its own row.
@@ -20,7 +21,7 @@ use crate::physics::mixture::Material;
 use crate::physics::viscosity::Viscosity;
 use crate::scheme::fields::Fields;
 use crate::time::integrators::{Rates, State};
-use crate::transport::{TransportInput, TransportVelocity};
+use crate::transport::{ShiftSum, TransportInput, TransportVelocity};
 use crate::{Domain, Matrix, Vector};
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -262,11 +263,12 @@ where
             });
         }
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
-        let c_geom = self.gradients(state, ws, 0..n, fluid, false, measure_c);
+        let shift = transport.pair_sum();
+        let c_geom = self.gradients(state, ws, 0..n, fluid, false, measure_c, shift);
         if walls.has_ghosts() {
             // A ghost takes its source's B mirrored, and its slopes with that B.
             walls.mirror_renormalisation(&mut ws.fields);
-            self.gradients(state, ws, walls.ghost_start()..n, fluid, true, false);
+            self.gradients(state, ws, walls.ghost_start()..n, fluid, true, false, None);
         }
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
@@ -352,12 +354,14 @@ where
     /// For the particles in `range`, in one pass over their rows: E_i = Σ_j ω_j ∇W_ij ⊗
     /// (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (docs/theory.md (2.4), (2.6)); the
     /// renormalised gradients D^R ρ and D^R v (docs/theory.md (2.5), §4.2; only for fluxes that
-    /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included). With
+    /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included); with
+    /// `shift`, the transport model's sum into v0 (crate::transport::ShiftSum). With
     /// `measure_c`, returns C = h max_i Σ_j ω_j |∇W_ij| over `range` (else 0).
     /// With `b_given` B, λ and the normal are kept as they are (a ghost's, set from its source)
     /// and only the slopes and the divergence are computed with that B. Across a two-fluid
     /// interface (both of the first `fluid` particles, different Y) of a flux whose contact
     /// moves with the particles the velocity jump is the contact's, [`contact_jump`].
+    #[allow(clippy::too_many_arguments)]
     fn gradients(
         &self,
         state: &State<D>,
@@ -366,6 +370,7 @@ where
         fluid: usize,
         b_given: bool,
         measure_c: bool,
+        shift: Option<ShiftSum>,
     ) -> f64 {
         let nl = &ws.neighbours;
         let f = &mut ws.fields;
@@ -394,12 +399,16 @@ where
                     .par_iter_mut()
                     .zip(f.div_v[start..end].par_iter_mut()),
             )
-            .zip(f.shepard[start..end].par_iter_mut())
+            .zip(
+                f.shepard[start..end]
+                    .par_iter_mut()
+                    .zip(f.v0[start..end].par_iter_mut()),
+            )
             .enumerate();
         let one = |i: usize,
                    (lambda, normal): (&mut f64, &mut Vector<D>),
                    (b, div): (&mut Matrix<D>, &mut f64),
-                   shepard: &mut f64|
+                   (shepard, v0): (&mut f64, &mut Vector<D>)|
          -> (f64, Vector<D>, Matrix<D>) {
             let mut e = Matrix::<D>::zeros();
             let mut c = 0.0;
@@ -408,9 +417,14 @@ where
             let mut sv = Matrix::<D>::zeros();
             // The contacts' pressure relaxation: in the volume rate only, not in the slopes.
             let mut sp = Matrix::<D>::zeros();
+            let mut shifted = Vector::<D>::zeros();
             for nb in nl.neighbours(i) {
                 let j = nb.j as usize;
                 let g = nb.grad() * omega[j];
+                // Loop-invariant, like `measure_c`.
+                if let Some(s) = &shift {
+                    shifted += s.term(nb, omega[j]);
+                }
                 // ∇W ⊗ (x_j − x_i) = −∇W ⊗ r_ij.
                 e -= g * nb.rij.transpose();
                 // Loop-invariant: the branch costs nothing, the square root it skips does.
@@ -446,6 +460,9 @@ where
                     0.0
                 };
             *shepard = sum;
+            if shift.is_some() {
+                *v0 = shifted;
+            }
             (h * c, *b * sr, grad_v)
         };
         // Fluid rows cost more than wall rows: tasks of a chunk (see `CHUNK`).
@@ -453,8 +470,8 @@ where
             per_particle
                 .zip(slopes)
                 .with_max_len(CHUNK)
-                .map(|((k, ((ln, bd), shepard)), (gr, gv))| {
-                    let (c, r, v) = one(start + k, ln, bd, shepard);
+                .map(|((k, ((ln, bd), sv)), (gr, gv))| {
+                    let (c, r, v) = one(start + k, ln, bd, sv);
                     (*gr, *gv) = (r, v);
                     c
                 })
@@ -462,7 +479,7 @@ where
         } else {
             per_particle
                 .with_max_len(CHUNK)
-                .map(|(k, ((ln, bd), shepard))| one(start + k, ln, bd, shepard).0)
+                .map(|(k, ((ln, bd), sv))| one(start + k, ln, bd, sv).0)
                 .reduce(|| 0.0, f64::max)
         }
     }

@@ -10,7 +10,7 @@ use crate::scheme::fields::Fields;
 mod shifting;
 mod xsph;
 
-pub use shifting::{ParticleVolume, ShiftWeight, Shifting, UniformVolume};
+pub use shifting::{ParticleVolume, ShiftSum, ShiftWeight, Shifting, UniformVolume};
 pub use xsph::Xsph;
 
 /// What a transport-velocity model can read (λ_min and normals are those of this stage).
@@ -29,6 +29,12 @@ pub trait TransportVelocity<const D: usize>: Send + Sync {
     fn name(&self) -> &'static str;
     /// Writes v0_i of the first `v0.len()` particles, the fluid ones (walls do not move).
     fn compute(&self, input: &TransportInput<'_, D>, v0: &mut [Vector<D>]);
+    /// The sum over each particle's row that the model needs, made by the scheme's gradient
+    /// pass, which reads the same rows: `compute` then finds particle i's sum in `v0[i]` on
+    /// entry (None: the model needs none).
+    fn pair_sum(&self) -> Option<ShiftSum> {
+        None
+    }
 }
 
 /// v0 = v: particles follow the flow; no mass crosses between them in the centred limit.

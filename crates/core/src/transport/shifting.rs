@@ -9,8 +9,9 @@ use rayon::prelude::*;
 
 /// The volume V_j a neighbour counts with in the shifting sum.
 pub trait ShiftWeight: Copy + Send + Sync + 'static {
-    /// V_j from the particle volumes `omega` and the lattice volume Δx^D.
-    fn volume(omega: &[f64], j: usize, reference: f64) -> f64;
+    /// (a, b) of V_j = a ω_j + b, from the lattice volume Δx^D: one of them is 0 and the
+    /// other 1 or Δx^D, so V_j is exactly ω_j or Δx^D without a branch per pair.
+    fn volume_weights(reference: f64) -> (f64, f64);
 }
 
 /// V_j = ω_j (docs/theory.md §6.5): the shift evens out the volume-weighted kernel sum
@@ -31,16 +32,47 @@ pub struct ParticleVolume;
 pub struct UniformVolume;
 
 impl ShiftWeight for ParticleVolume {
-    #[inline]
-    fn volume(omega: &[f64], j: usize, _: f64) -> f64 {
-        omega[j]
+    fn volume_weights(_: f64) -> (f64, f64) {
+        (1.0, 0.0)
     }
 }
 
 impl ShiftWeight for UniformVolume {
-    #[inline]
-    fn volume(_: &[f64], _: usize, reference: f64) -> f64 {
-        reference
+    fn volume_weights(reference: f64) -> (f64, f64) {
+        (0.0, reference)
+    }
+}
+
+/// The shifting sum of particle i, Σ_j V_j (1 + R (W_ij/W(Δx))^n) ∇W_ij over its fluid and wall
+/// neighbours, as data: the scheme's gradient pass adds [`ShiftSum::term`] for each entry of
+/// the row it reads anyway (a pass of its own over the rows was a tenth of a dam-break step)
+/// and leaves the sum in v0 for [`Shifting`]'s `compute`.
+#[derive(Clone, Copy, Debug)]
+pub struct ShiftSum {
+    /// W(Δx), the kernel at the initial spacing.
+    pub w_reference: f64,
+    /// R of the anti-clumping term.
+    pub r: f64,
+    /// Its exponent n.
+    pub exponent: i32,
+    /// V_j = `volume.0` ω_j + `volume.1` ([`ShiftWeight::volume_weights`]).
+    pub volume: (f64, f64),
+}
+
+impl ShiftSum {
+    /// The term of neighbour `nb` (weight `omega_j`).
+    #[inline(always)]
+    pub fn term<const D: usize>(&self, nb: &Neighbour<D>, omega_j: f64) -> Vector<D> {
+        let ratio = nb.w / self.w_reference;
+        let volume = self.volume.0 * omega_j + self.volume.1;
+        // The default n = 4 inline; not `f64::powi`, a library call (physics::eos::powi).
+        let power = if self.exponent == 4 {
+            let r2 = ratio * ratio;
+            r2 * r2
+        } else {
+            powi(ratio, self.exponent)
+        };
+        nb.grad() * (volume * (1.0 + self.r * power))
     }
 }
 
@@ -102,35 +134,22 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
                 *out = f.v[i];
                 return;
             }
-            let term = |nb: &Neighbour<D>| {
-                let ratio = nb.w / self.w_reference;
-                let volume = W::volume(input.omega, nb.j as usize, self.reference_volume);
-                // The default n = 4 inline; not `f64::powi`, a library call (physics::eos::powi).
-                let power = if self.exponent == 4 {
-                    let r2 = ratio * ratio;
-                    r2 * r2
-                } else {
-                    powi(ratio, self.exponent)
-                };
-                nb.grad() * (volume * (1.0 + self.r * power))
-            };
-            let mut sum = Vector::<D>::zeros();
-            // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off.
-            let mut cut_off = f.shepard[i] < CUT_OFF;
-            for nb in nl.fluid_neighbours(i) {
-                sum += term(nb);
-                cut_off |= f.shepard[nb.j as usize] < CUT_OFF;
-            }
-            for nb in nl.wall_neighbours(i) {
-                sum += term(nb);
-            }
-            let mut shift = sum * (-2.0 * self.h * u_max);
+            // The gradient pass left the shifting sum in v0 (`pair_sum`).
+            let mut shift = *out * (-2.0 * self.h * u_max);
             let limit = self.clamp * u_max;
             let norm = shift.norm();
             if norm > limit {
                 shift *= limit / norm;
             }
-            if lambda < self.lambda_high && cut_off {
+            // Near a free surface: i's own neighbourhood or a fluid neighbour's is cut off.
+            let cut_off = || {
+                f.shepard[i] < CUT_OFF
+                    || nl
+                        .fluid_neighbours(i)
+                        .iter()
+                        .any(|nb| f.shepard[nb.j as usize] < CUT_OFF)
+            };
+            if lambda < self.lambda_high && cut_off() {
                 let n = f.normal[i];
                 shift -= n * shift.dot(&n);
             }
@@ -139,5 +158,14 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
             }
             *out = f.v[i] + shift;
         });
+    }
+
+    fn pair_sum(&self) -> Option<ShiftSum> {
+        Some(ShiftSum {
+            w_reference: self.w_reference,
+            r: self.r,
+            exponent: self.exponent,
+            volume: W::volume_weights(self.reference_volume),
+        })
     }
 }
