@@ -11,6 +11,7 @@
       cases/rayleigh_taylor_linear.toml, whose box holds the sine as one of its modes.
   python3 scripts/plot_two_phase.py lock_exchange RUN_DIR [--out plots]
       both fronts against time and their Froude numbers U/√(g'H) against Härtel et al.'s DNS
+      (the last output's particles coloured by α above them)
   python3 scripts/plot_two_phase.py water_air RUN_DIR [--one-phase DIR] [--out plots]
       the wall sensors' p/(ρ0 g H) against t √(g/H) with Lobovsky's band at z = 15 mm (sensor
       `wall_p_4` of the case) and the one-phase run (cases/dam_break_tank.toml); the second
@@ -163,7 +164,9 @@ def lock_exchange(run, out):
     gp, height = 9.81 * 0.03, 0.1
     scale = math.sqrt(gp * height)
     rows = []
+    last = None
     for t, f in frames(run):
+        last = (t, f)
         dx = math.sqrt(np.median(f["omega"]))
         x, fresh = f["x"][:, 0], f["alpha"] > 0.5
         rows.append((t, front(x[fresh], dx, 1.0), front(x[~fresh], dx, -1.0),
@@ -179,7 +182,11 @@ def lock_exchange(run, out):
             speed = np.polyfit(rows[window, 0], rows[window, col], 1)[0]
             print(f"{name} front: U = {speed:.5f} m/s, Fr_H = {speed / scale:.4f} "
                   f"(Härtel free-slip {reference['free_slip']}, no-slip {reference['no_slip']})")
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, (snap, ax) = plt.subplots(2, 1, figsize=(8, 6.5), gridspec_kw={"height_ratios": [1, 2]})
+    t, f = last
+    snap.scatter(f["x"][:, 0], f["x"][:, 1], c=f["alpha"], s=0.5, cmap="coolwarm_r", vmin=0, vmax=1, lw=0)
+    snap.set_aspect("equal")
+    snap.set_title(f"t = {t:g} s: fresh (α = 1, blue) and salt (red)")
     ax.plot(rows[:, 0] * scale / height, rows[:, 1] / height, label="fresh front")
     ax.plot(rows[:, 0] * scale / height, rows[:, 2] / height, label="salt front")
     for name, fr in reference.items():
