@@ -132,6 +132,16 @@ fn contact_relaxation<const D: usize>(
     rij * (-2.0 * weight * excess / ((zi + zj) * r))
 }
 
+/// The shifting sum's parameters where no model asks for it (`gradients::<false>` ignores them).
+fn s_none() -> ShiftSum {
+    ShiftSum {
+        w_reference: 1.0,
+        r: 0.0,
+        exponent: 4,
+        volume: (0.0, 0.0),
+    }
+}
+
 impl<E, F, A, const D: usize> FluidScheme<E, F, A, D>
 where
     E: Material,
@@ -263,12 +273,16 @@ where
             });
         }
         // Always: λ_min and normals also drive surface-aware transport and MUSCL fallbacks.
-        let shift = transport.pair_sum();
-        let c_geom = self.gradients(state, ws, 0..n, fluid, false, measure_c, shift);
+        // With or without the transport model's sum: chosen here, not per pair.
+        let c_geom = match transport.pair_sum() {
+            Some(s) => self.gradients::<true>(state, ws, 0..n, fluid, false, measure_c, s),
+            None => self.gradients::<false>(state, ws, 0..n, fluid, false, measure_c, s_none()),
+        };
         if walls.has_ghosts() {
             // A ghost takes its source's B mirrored, and its slopes with that B.
             walls.mirror_renormalisation(&mut ws.fields);
-            self.gradients(state, ws, walls.ghost_start()..n, fluid, true, false, None);
+            let ghosts = walls.ghost_start()..n;
+            self.gradients::<false>(state, ws, ghosts, fluid, true, false, s_none());
         }
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
@@ -355,14 +369,14 @@ where
     /// (x_j − x_i), λ_i = λ_min(sym E_i), B_i = clamped E_i⁻¹ (docs/theory.md (2.4), (2.6)); the
     /// renormalised gradients D^R ρ and D^R v (docs/theory.md (2.5), §4.2; only for fluxes that
     /// read them), the divergence D^R·v and the kernel sum Σ_j ω_j W_ij (i included); with
-    /// `shift`, the transport model's sum into v0 (crate::transport::ShiftSum). With
+    /// `SHIFT`, the transport model's sum `shift` into v0 (crate::transport::ShiftSum). With
     /// `measure_c`, returns C = h max_i Σ_j ω_j |∇W_ij| over `range` (else 0).
     /// With `b_given` B, λ and the normal are kept as they are (a ghost's, set from its source)
     /// and only the slopes and the divergence are computed with that B. Across a two-fluid
     /// interface (both of the first `fluid` particles, different Y) of a flux whose contact
     /// moves with the particles the velocity jump is the contact's, [`contact_jump`].
     #[allow(clippy::too_many_arguments)]
-    fn gradients(
+    fn gradients<const SHIFT: bool>(
         &self,
         state: &State<D>,
         ws: &mut Workspace<D>,
@@ -370,7 +384,7 @@ where
         fluid: usize,
         b_given: bool,
         measure_c: bool,
-        shift: Option<ShiftSum>,
+        shift: ShiftSum,
     ) -> f64 {
         let nl = &ws.neighbours;
         let f = &mut ws.fields;
@@ -421,9 +435,8 @@ where
             for nb in nl.neighbours(i) {
                 let j = nb.j as usize;
                 let g = nb.grad() * omega[j];
-                // Loop-invariant, like `measure_c`.
-                if let Some(s) = &shift {
-                    shifted += s.term(nb, omega[j]);
+                if SHIFT {
+                    shifted += shift.term(nb, omega[j]);
                 }
                 // ∇W ⊗ (x_j − x_i) = −∇W ⊗ r_ij.
                 e -= g * nb.rij.transpose();
@@ -460,7 +473,7 @@ where
                     0.0
                 };
             *shepard = sum;
-            if shift.is_some() {
+            if SHIFT {
                 *v0 = shifted;
             }
             (h * c, *b * sr, grad_v)
