@@ -132,15 +132,13 @@ fn contact_relaxation<const D: usize>(
     rij * (-2.0 * weight * excess / ((zi + zj) * r))
 }
 
-/// The shifting sum's parameters where no model asks for it (`gradients::<false>` ignores them).
-fn s_none() -> ShiftSum {
-    ShiftSum {
-        w_reference: 1.0,
-        r: 0.0,
-        exponent: 4,
-        volume: (0.0, 0.0),
-    }
-}
+/// What `gradients::<false>` takes for the shifting sum's parameters, which it never reads.
+const NO_SHIFT: ShiftSum = ShiftSum {
+    w_reference: 1.0,
+    r: 0.0,
+    exponent: 4,
+    volume: (0.0, 0.0),
+};
 
 impl<E, F, A, const D: usize> FluidScheme<E, F, A, D>
 where
@@ -276,13 +274,13 @@ where
         // With or without the transport model's sum: chosen here, not per pair.
         let c_geom = match transport.pair_sum() {
             Some(s) => self.gradients::<true>(state, ws, 0..n, fluid, false, measure_c, s),
-            None => self.gradients::<false>(state, ws, 0..n, fluid, false, measure_c, s_none()),
+            None => self.gradients::<false>(state, ws, 0..n, fluid, false, measure_c, NO_SHIFT),
         };
         if walls.has_ghosts() {
             // A ghost takes its source's B mirrored, and its slopes with that B.
             walls.mirror_renormalisation(&mut ws.fields);
             let ghosts = walls.ghost_start()..n;
-            self.gradients::<false>(state, ws, ghosts, fluid, true, false, s_none());
+            self.gradients::<false>(state, ws, ghosts, fluid, true, false, NO_SHIFT);
         }
         let mut v0 = std::mem::take(&mut ws.fields.v0);
         transport.compute(
