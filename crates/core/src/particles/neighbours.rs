@@ -7,7 +7,8 @@
 //! pass that visits particle i reads one contiguous row instead of jumping through a pair
 //! list. Rows are kept in chunks of consecutive particles that are filled in parallel and keep
 //! their storage between stages. For quantities computed once per pair ([`PairSlots`]), each
-//! fluid–fluid entry knows the pair's slot, kept with the lower-index particle's chunk.
+//! fluid–fluid entry holds the pair's slot in the lower-index particle's chunk, numbered once
+//! per cell search so that both rows read the value with one lookup.
 //!
 //! The cell search is the costly part (nine cells of candidates for about two and a half times
 //! fewer neighbours in 2D), while a particle moves a fiftieth of a spacing a step. So the search
@@ -34,10 +35,9 @@ pub struct Neighbour<const D: usize> {
     pub w: f64,
     /// Index j.
     pub j: u32,
-    /// For a fluid–fluid pair with j > i, its value's place in this chunk's [`PairSlots`]; with
-    /// j < i, where the pair's candidate sits in j's chunk, whose link holds that place
-    /// (u32::MAX for a pair with a wall). It fills the padding after `j`, so it costs no
-    /// memory.
+    /// For a fluid–fluid pair, its value's place in the [`PairSlots`] of the chunk of its
+    /// lower-index member (this chunk if j > i, j's otherwise; u32::MAX for a pair with a
+    /// wall). It fills the padding after `j`, so it costs no memory.
     slot: u32,
 }
 
@@ -134,11 +134,17 @@ fn trim<T>(v: &mut Vec<T>) {
 #[derive(Debug, Default)]
 struct Candidates<const D: usize> {
     rows: Vec<Rows<u32>>,
-    /// Per chunk and fluid–fluid candidate (i → j): if j < i, the index of (j → i) in the
-    /// entries of j's chunk (the candidates are symmetric, as the search is), set by the search;
-    /// if j > i, the pair's slot in this chunk's [`PairSlots`] when it is a neighbour now (the
-    /// count of such pairs before it), set by every build. One array: each kind of entry
-    /// needs only its own half.
+    /// Pair slots are numbered per chunk over its upper fluid–fluid candidates (i → j, j > i),
+    /// the same numbers until the next search, whether the pair is a neighbour now or not: a
+    /// row is sorted, so its upper candidates are the end of its fluid part, and the slot of
+    /// entry e of row k is e − `offset[k]`. A [`PairSlots`] then has gaps (the candidates
+    /// farther than the radius now, a sixth in 2D) but every row finds a pair's value with
+    /// one lookup and no entry has to wait for its partner's row.
+    offset: Vec<Vec<u32>>,
+    /// Per chunk, its number of upper candidates: the length of its [`PairSlots`].
+    slots: Vec<usize>,
+    /// Per chunk and fluid–fluid candidate (i → j) with j < i, the slot of (j → i) in j's chunk
+    /// (the candidates are symmetric, as the search is); unused for the other entries.
     link: Vec<Vec<u32>>,
     x: Vec<Vector<D>>,
     /// The search radius they serve (the candidates reach (1 + SKIN) times it).
@@ -324,9 +330,6 @@ impl<const D: usize> CellGrid<D> {
 #[derive(Debug, Default)]
 pub struct NeighbourList<const D: usize> {
     rows: Vec<Rows<Neighbour<D>>>,
-    /// Per chunk, the number of its pairs (i → j, both fluid, j > i): the length of its
-    /// [`PairSlots`].
-    pairs: Vec<usize>,
     len: usize,
     candidates: Candidates<D>,
     grid: CellGrid<D>,
@@ -396,19 +399,20 @@ impl<const D: usize> NeighbourList<D> {
         let r2 = radius * radius;
         let chunks = n.div_ceil(CHUNK);
         self.rows.resize_with(chunks, Rows::default);
-        self.pairs.resize(chunks, 0);
-        let near = &mut self.candidates;
-        // Rows by filtering the candidates; an upper pair's slot is numbered as it is kept (and
-        // noted in its candidate's link), a lower one holds where its pair's candidate sits in
-        // the partner's chunk, whose link then gives the slot (read in `for_each_pair`: a
-        // second pass rewriting every row to resolve it took more instructions than the
-        // lookup, docs/performance.md).
-        (&mut self.rows, &mut self.pairs)
-            .into_par_iter()
-            .zip(near.rows.par_iter().zip(near.link.par_iter_mut()))
+        let near = &self.candidates;
+        // Rows by filtering the candidates, each fluid–fluid entry with its pair's slot as
+        // the search numbered it.
+        self.rows
+            .par_iter_mut()
+            .zip(
+                near.rows
+                    .par_iter()
+                    .zip(near.link.par_iter())
+                    .zip(near.offset.par_iter()),
+            )
             .enumerate()
             .with_max_len(1)
-            .for_each(|(c, ((rows, pairs), (cand, link)))| {
+            .for_each(|(c, (rows, ((cand, link), offset)))| {
                 rows.clear();
                 // A first fill reserves for every candidate and is trimmed after, instead of
                 // growing by doubling: the blocks that doubling leaves behind fragment the heap
@@ -416,7 +420,6 @@ impl<const D: usize> NeighbourList<D> {
                 if rows.entries.capacity() == 0 {
                     rows.entries.reserve_exact(cand.entries.len());
                 }
-                let mut own = 0;
                 for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
                     let xi = x[i];
                     let (from, wall, to) = (
@@ -424,8 +427,8 @@ impl<const D: usize> NeighbourList<D> {
                         cand.wall[k] as usize,
                         cand.start[k + 1] as usize,
                     );
-                    let row = cand.entries[from..to].iter().zip(&mut link[from..to]);
-                    for (e, (&j, link)) in (from..).zip(row) {
+                    let row = cand.entries[from..to].iter().zip(&link[from..to]);
+                    for (e, (&j, &link)) in (from..).zip(row) {
                         let ju = j as usize;
                         let rij = image(xi - x[ju]);
                         let d2 = rij.norm_squared();
@@ -445,19 +448,12 @@ impl<const D: usize> NeighbourList<D> {
                             continue;
                         }
                         if i < fluid {
-                            nb.slot = if ju > i {
-                                *link = own;
-                                own += 1;
-                                own - 1
-                            } else {
-                                *link
-                            };
+                            nb.slot = if ju > i { e as u32 - offset[k] } else { link };
                         }
                         rows.entries.push(nb);
                     }
                     rows.end_row();
                 }
-                *pairs = own as usize;
                 trim(&mut rows.entries);
             });
     }
@@ -471,16 +467,21 @@ impl<const D: usize> NeighbourList<D> {
         let grid = &self.grid;
         let r2 = reach * reach;
         let candidates = &mut self.candidates;
-        candidates
-            .rows
-            .resize_with(n.div_ceil(CHUNK), Rows::default);
+        let chunks = n.div_ceil(CHUNK);
+        candidates.rows.resize_with(chunks, Rows::default);
+        candidates.offset.resize_with(chunks, Vec::new);
+        candidates.slots.resize(chunks, 0);
         candidates
             .rows
             .par_iter_mut()
+            .zip(candidates.offset.par_iter_mut())
+            .zip(candidates.slots.par_iter_mut())
             .enumerate()
             .with_max_len(1)
-            .for_each(|(c, rows)| {
+            .for_each(|(c, ((rows, offset), slots))| {
                 rows.clear();
+                offset.clear();
+                *slots = 0;
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let xi = x[i];
                     // A wall particle's row holds fluid neighbours only.
@@ -505,14 +506,22 @@ impl<const D: usize> NeighbourList<D> {
                     let row = *rows.start.last().expect("rows start at 0") as usize;
                     rows.entries[row..].sort_unstable();
                     rows.walls.sort_unstable();
+                    // The slots of the upper candidates (a wall row has none).
+                    let first = if i < fluid {
+                        row + rows.entries[row..].partition_point(|&j| (j as usize) < i)
+                    } else {
+                        rows.entries.len()
+                    };
+                    offset.push((first - *slots) as u32);
+                    *slots += rows.entries.len() - first;
                     rows.end_row();
                 }
                 trim(&mut rows.entries);
             });
-        // Where each lower fluid–fluid candidate's pair sits in the partner's row: found once
-        // per cell search, so that every stage finds a pair's slot directly.
-        candidates.link.resize_with(candidates.rows.len(), Vec::new);
-        let rows = &candidates.rows;
+        // The slot of each lower fluid–fluid candidate's pair, from its place in the partner's
+        // row: found once per cell search, so that every stage reads it directly.
+        candidates.link.resize_with(chunks, Vec::new);
+        let (rows, offset) = (&candidates.rows, &candidates.offset);
         candidates
             .link
             .par_iter_mut()
@@ -532,7 +541,7 @@ impl<const D: usize> NeighbourList<D> {
                         let found = other.entries[start..other.wall[m] as usize]
                             .binary_search(&(i as u32))
                             .expect("a candidate pair is in both rows");
-                        *b = (start + found) as u32;
+                        *b = (start + found) as u32 - offset[j as usize / CHUNK][m];
                     }
                 }
             });
@@ -542,8 +551,9 @@ impl<const D: usize> NeighbourList<D> {
     }
 
     /// Computes `value(i, nb)` once per fluid–fluid pair, from the row of its lower-index
-    /// particle i (entries with j > i), into `slots`.
-    pub fn fill_pairs<T: Copy + Send + Sync>(
+    /// particle i (entries with j > i), into `slots` (whose gaps, the candidates that are not
+    /// neighbours now, keep whatever they held: no row reads them).
+    pub fn fill_pairs<T: Copy + Default + Send + Sync>(
         &self,
         fluid: usize,
         slots: &mut PairSlots<T>,
@@ -557,12 +567,11 @@ impl<const D: usize> NeighbourList<D> {
             .enumerate()
             .with_max_len(1)
             .for_each(|(c, (out, chunk))| {
-                out.clear();
-                out.reserve(self.pairs[c] + self.pairs[c] / 64);
+                out.resize(self.candidates.slots[c], T::default());
                 for (i, row) in chunk.fluid_rows(c, fluid) {
                     for nb in &chunk.entries[row] {
                         if nb.j as usize > i {
-                            out.push(value(i, nb));
+                            out[nb.slot as usize] = value(i, nb);
                         }
                     }
                 }
@@ -585,13 +594,8 @@ impl<const D: usize> NeighbourList<D> {
         for nb in &chunk.entries[from..to] {
             let j = nb.j as usize;
             let lower = j > i;
-            let (owner, slot) = if lower {
-                (c, nb.slot)
-            } else {
-                let owner = j / CHUNK;
-                (owner, self.candidates.link[owner][nb.slot as usize])
-            };
-            f(nb, slots.chunks[owner][slot as usize], lower);
+            let owner = if lower { c } else { j / CHUNK };
+            f(nb, slots.chunks[owner][nb.slot as usize], lower);
         }
     }
 
