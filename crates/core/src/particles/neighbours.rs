@@ -136,15 +136,16 @@ struct Candidates<const D: usize> {
     rows: Vec<Rows<u32>>,
     /// Pair slots are numbered per chunk over its upper fluid–fluid candidates (i → j, j > i),
     /// the same numbers until the next search, whether the pair is a neighbour now or not: a
-    /// row is sorted, so its upper candidates are the end of its fluid part, and the slot of
-    /// entry e of row k is e − `offset[k]`. A [`PairSlots`] then has gaps (the candidates
-    /// farther than the radius now, a sixth in 2D) but every row finds a pair's value with
-    /// one lookup and no entry has to wait for its partner's row.
-    offset: Vec<Vec<u32>>,
+    /// row is sorted, so its lower candidates begin its fluid part and its upper ones end it,
+    /// and the slot of upper entry e of row k is e − `offset[k][0]`. A [`PairSlots`] then has
+    /// gaps (the candidates farther than the radius now, a sixth in 2D) but every row finds a
+    /// pair's value with one lookup and no entry has to wait for its partner's row.
+    offset: Vec<Vec<[u32; 2]>>,
     /// Per chunk, its number of upper candidates: the length of its [`PairSlots`].
     slots: Vec<usize>,
-    /// Per chunk and fluid–fluid candidate (i → j) with j < i, the slot of (j → i) in j's chunk
-    /// (the candidates are symmetric, as the search is); unused for the other entries.
+    /// Per chunk, for its lower fluid–fluid candidates (i → j, j < i) in order, the slot of
+    /// (j → i) in j's chunk (the candidates are symmetric, as the search is): lower entry e of
+    /// row k at `link[e − offset[k][1]]`.
     link: Vec<Vec<u32>>,
     x: Vec<Vector<D>>,
     /// The search radius they serve (the candidates reach (1 + SKIN) times it).
@@ -427,8 +428,8 @@ impl<const D: usize> NeighbourList<D> {
                         cand.wall[k] as usize,
                         cand.start[k + 1] as usize,
                     );
-                    let row = cand.entries[from..to].iter().zip(&link[from..to]);
-                    for (e, (&j, &link)) in (from..).zip(row) {
+                    let [upper, lower] = offset[k].map(|o| o as usize);
+                    for (e, &j) in (from..).zip(&cand.entries[from..to]) {
                         let ju = j as usize;
                         let rij = image(xi - x[ju]);
                         let d2 = rij.norm_squared();
@@ -448,7 +449,11 @@ impl<const D: usize> NeighbourList<D> {
                             continue;
                         }
                         if i < fluid {
-                            nb.slot = if ju > i { e as u32 - offset[k] } else { link };
+                            nb.slot = if ju > i {
+                                (e - upper) as u32
+                            } else {
+                                link[e - lower]
+                            };
                         }
                         rows.entries.push(nb);
                     }
@@ -482,6 +487,7 @@ impl<const D: usize> NeighbourList<D> {
                 rows.clear();
                 offset.clear();
                 *slots = 0;
+                let mut lower = 0;
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let xi = x[i];
                     // A wall particle's row holds fluid neighbours only.
@@ -506,14 +512,16 @@ impl<const D: usize> NeighbourList<D> {
                     let row = *rows.start.last().expect("rows start at 0") as usize;
                     rows.entries[row..].sort_unstable();
                     rows.walls.sort_unstable();
-                    // The slots of the upper candidates (a wall row has none).
+                    // Where the lower and upper candidates' numbers start (a wall row has none).
                     let first = if i < fluid {
                         row + rows.entries[row..].partition_point(|&j| (j as usize) < i)
                     } else {
-                        rows.entries.len()
+                        row
                     };
-                    offset.push((first - *slots) as u32);
-                    *slots += rows.entries.len() - first;
+                    let end = if i < fluid { rows.entries.len() } else { row };
+                    offset.push([(first - *slots) as u32, (row - lower) as u32]);
+                    *slots += end - first;
+                    lower += first - row;
                     rows.end_row();
                 }
                 trim(&mut rows.entries);
@@ -530,20 +538,18 @@ impl<const D: usize> NeighbourList<D> {
             .with_max_len(1)
             .for_each(|(c, (link, chunk))| {
                 link.clear();
-                link.resize(chunk.entries.len(), u32::MAX);
                 for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for (b, &j) in link[row.clone()].iter_mut().zip(&chunk.entries[row]) {
-                        if j as usize >= i {
-                            continue;
-                        }
-                        let (other, m) = (&rows[j as usize / CHUNK], j as usize % CHUNK);
+                    for &j in chunk.entries[row].iter().take_while(|&&j| (j as usize) < i) {
+                        let (owner, m) = (j as usize / CHUNK, j as usize % CHUNK);
+                        let other = &rows[owner];
                         let start = other.start[m] as usize;
                         let found = other.entries[start..other.wall[m] as usize]
                             .binary_search(&(i as u32))
                             .expect("a candidate pair is in both rows");
-                        *b = (start + found) as u32 - offset[j as usize / CHUNK][m];
+                        link.push((start + found) as u32 - offset[owner][m][0]);
                     }
                 }
+                trim(link);
             });
         candidates.x.clear();
         candidates.x.extend_from_slice(x);
