@@ -11,7 +11,8 @@
       cases/rayleigh_taylor_linear.toml, whose box holds the sine as one of its modes.
   python3 scripts/plot_two_phase.py lock_exchange RUN_DIR [--out plots]
       both fronts against time and their Froude numbers U/√(g'H) against Härtel et al.'s DNS
-      (the last output's particles coloured by α above them)
+      (the last output's particles coloured by α above them); the spread of the particle
+      volumes ω/Δx² per output and, in lock_exchange_volumes.png, α and ω/Δx² at three times
   python3 scripts/plot_two_phase.py water_air RUN_DIR [--one-phase DIR] [--out plots]
       the wall sensors' p/(ρ0 g H) against t √(g/H) with Lobovsky's band at z = 15 mm (sensor
       `wall_p_4` of the case) and the one-phase run (cases/dam_break_tank.toml); the second
@@ -163,17 +164,23 @@ def front(x, dx, direction, gate=0.4, height=0.1):
 def lock_exchange(run, out):
     gp, height = 9.81 * 0.03, 0.1
     scale = math.sqrt(gp * height)
-    rows = []
+    rows, snaps = [], []
     last = None
     for t, f in frames(run):
         last = (t, f)
+        if not snaps:
+            # The lattice's volume: ω changes only by the pairs' mass and volume exchanges.
+            cell = float(np.median(f["omega"]))
         dx = math.sqrt(np.median(f["omega"]))
         x, fresh = f["x"][:, 0], f["alpha"] > 0.5
+        volume = f["omega"] / cell
         rows.append((t, front(x[fresh], dx, 1.0), front(x[~fresh], dx, -1.0),
-                     float(np.linalg.norm(f["v"], axis=1).max())))
+                     float(np.linalg.norm(f["v"], axis=1).max()), volume.min(), volume.max()))
+        snaps.append((t, f["x"], f["alpha"], volume))
     rows = np.array(rows)
-    for t, fresh, salt, vmax in rows:
-        print(f"t = {t:5.2f}  fresh front {fresh:.3f} m  salt front {salt:.3f} m  max |v| {vmax:.3f} m/s")
+    for t, fresh, salt, vmax, vol_min, vol_max in rows:
+        print(f"t = {t:5.2f}  fresh front {fresh:.3f} m  salt front {salt:.3f} m  max |v| {vmax:.3f} m/s"
+              f"  ω/Δx² {vol_min:.2f}–{vol_max:.2f}")
     with open(DATA / "hartel_2000_front_speeds_fluidity.csv") as fh:
         reference = {r["boundary"]: float(r["Fr_H"]) for r in csv.DictReader(l for l in fh if not l.startswith("#"))}
     for col, name in ((1, "fresh (top)"), (2, "salt (bottom)")):
@@ -196,6 +203,19 @@ def lock_exchange(run, out):
     ax.legend()
     fig.tight_layout()
     fig.savefig(out / "lock_exchange.png", dpi=120)
+    shown = [snaps[k] for k in sorted({len(snaps) // 2, (5 * len(snaps)) // 7, len(snaps) - 1})]
+    fig, axes = plt.subplots(len(shown), 2, figsize=(12, 1.9 * len(shown)), squeeze=False)
+    for (t, x, alpha, volume), (left, right) in zip(shown, axes):
+        left.scatter(x[:, 0], x[:, 1], c=alpha, s=0.3, cmap="coolwarm_r", vmin=0, vmax=1, lw=0)
+        left.set_title(f"t = {t:g} s: α")
+        dots = right.scatter(x[:, 0], x[:, 1], c=volume, s=0.3, cmap="magma", lw=0,
+                             norm=matplotlib.colors.LogNorm(vmin=0.25, vmax=4.0))
+        right.set_title(f"ω/Δx² ({volume.min():.2f}–{volume.max():.2f})")
+        fig.colorbar(dots, ax=right, fraction=0.03)
+        for a in (left, right):
+            a.set_aspect("equal")
+    fig.tight_layout()
+    fig.savefig(out / "lock_exchange_volumes.png", dpi=110)
 
 
 def monitor(run):
