@@ -250,11 +250,12 @@ fn drive<const D: usize>(
     let n = sim.particles.len();
     let end = case.spec.time.end;
     note!(
-        "sphale {}: case `{}` — {D}D, {n} particles, transport {}, {} threads, t_end = {end}",
+        "sphale {}: case `{}` — {D}D, {n} particles, transport {}, {} thread{}, t_end = {end}",
         sphale_core::VERSION,
         case.name,
         sim.transport_name(),
         sim.threads(),
+        if sim.threads() == 1 { "" } else { "s" },
     );
     let start = sim.diagnostics();
     if resumed {
