@@ -110,14 +110,34 @@ max = [1.0, 1.5]
     Case::from_text(&text, "<still water under air>", None, &[]).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Water carried into the particles `air` (ids) over their own air mass `air_mass`.
+fn water_in_air(sim: &Simulation<2>, air: &std::collections::HashSet<u64>, air_mass: f64) -> f64 {
+    let p = &sim.particles;
+    let water: f64 = (0..p.fluid_count())
+        .filter(|&i| air.contains(&p.id[i]))
+        .map(|i| p.mass(i) * p.y[i])
+        .sum();
+    water / air_mass
+}
+
 /// Runs the still tank to `t` (in units of √(H/g)) and checks it stays at rest: every
 /// particle's speed below `bound` √(gH) (sampled every 50 steps), no air particle below the
-/// water's top layer, both masses to round-off; returns the largest speed of the last sample
-/// over the largest of the run.
-fn still_tank(flux: &str, t: f64, bound: f64) -> f64 {
+/// water's top layer, both masses to round-off, and the water carried into the particles that
+/// started as air below `leak` times their air mass; returns the largest speed of the last
+/// sample over the largest of the run.
+fn still_tank(flux: &str, t: f64, bound: f64, leak: f64) -> f64 {
     let case = still_water_under_air(flux);
     let mut sim = common::build_2d(&case, 2);
     let start = start_masses(&sim);
+    let p = &sim.particles;
+    let air: std::collections::HashSet<u64> = (0..p.fluid_count())
+        .filter(|&i| p.y[i] < 0.5)
+        .map(|i| p.id[i])
+        .collect();
+    let air_mass: f64 = (0..p.fluid_count())
+        .filter(|&i| p.y[i] < 0.5)
+        .map(|i| p.mass(i))
+        .sum();
     let (scale, dx) = (9.81f64.sqrt(), case.spec.resolution.dx);
     let (mut water_max, mut air_max, mut last): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let end = t / scale;
@@ -144,10 +164,15 @@ fn still_tank(flux: &str, t: f64, bound: f64) -> f64 {
         }
     }
     check_invariants(&sim, start, 1e-12, 2.0 * case.spec.resolution.dx * 2.66);
+    let carried = water_in_air(&sim, &air, air_mass);
     println!(
-        "{flux}: max |v| water {:.3e}, air {:.3e} √(gH) to t = {t} √(H/g)",
+        "{flux}: max |v| water {:.3e}, air {:.3e} √(gH) to t = {t} √(H/g); water in the air's particles {carried:.3e} air masses",
         water_max / scale,
         air_max / scale
+    );
+    assert!(
+        carried <= leak,
+        "{flux}: {carried:.3e} air masses of water carried into the air's particles"
     );
     assert!(
         water_max.max(air_max) < bound * scale,
@@ -158,19 +183,22 @@ fn still_tank(flux: &str, t: f64, bound: f64) -> f64 {
     last / water_max.max(air_max)
 }
 
-/// The goal (docs/validation/two_phase.md): max |v| < 1e-3 √(gH).
+/// The goal (docs/validation/two_phase.md): max |v| < 1e-3 √(gH), and the air's particles pure:
+/// no mass crosses γ-SPH-ALE's contact.
 #[test]
 fn still_water_under_air_stays_at_rest_gamma() {
-    still_tank("gamma", 5.0, 1e-3);
+    still_tank("gamma", 5.0, 1e-3, 1e-12);
 }
 
-/// MUSCL-HLLC misses the goal in its start-up transient (up to 6e-3 √(gH) in the water and 8e-3
-/// in the air within the first √(H/g), the contact's mass flux relaxing the interface,
-/// docs/validation/two_phase.md), then settles: this checks the bound it reaches and that the
-/// motion has decayed to under half its peak by 5 √(H/g).
+/// MUSCL-HLLC misses the goal in its start-up transient (1.5e-3 √(gH) in the water rows by the
+/// side walls, 1.2e-3 in the air, sampled every 50 steps), then settles: this checks
+/// the bound it reaches, that the motion has decayed to under half its peak by 5 √(H/g), and
+/// that its contact stays pure. With the star states' interface on the pair's mean velocity and
+/// each side carried to the midpoint (before, docs/validation/two_phase.md) water crossed into
+/// the first air row all along, 2.4 air masses by 5 √(H/g).
 #[test]
 fn still_water_under_air_stays_at_rest_hllc() {
-    let decay = still_tank("hllc", 5.0, 1e-2);
+    let decay = still_tank("hllc", 5.0, 3e-3, 1e-4);
     assert!(
         decay < 0.5,
         "the motion did not settle: {decay:.2} of its peak"
@@ -181,8 +209,8 @@ fn still_water_under_air_stays_at_rest_hllc() {
 #[test]
 #[ignore = "long: 20 √(H/g) for both fluxes"]
 fn still_water_under_air_stays_at_rest_to_20_time_units() {
-    still_tank("gamma", 20.0, 1e-3);
-    still_tank("hllc", 20.0, 1e-2);
+    still_tank("gamma", 20.0, 1e-3, 1e-12);
+    still_tank("hllc", 20.0, 3e-3, 1e-4);
 }
 
 /// A periodic unit box at Δx = 0.04 run with `flux`, its materials and fluid blocks in `body`.

@@ -146,8 +146,6 @@ impl<L: Limiter> GammaFlux<L> {
 impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
     // D^R·v for the α term (and the slopes of the reconstructed transport).
     const NEEDS_GRADIENTS: bool = true;
-    // Across an interface the γ term is left out: no mass crosses the contact.
-    const LAGRANGIAN_CONTACT: bool = true;
     type Scratch = GammaScratch<D>;
 
     /// βU of the velocity-residual dissipation (5.7): a pair pressure ½βρU Δv_n, the form of an

@@ -73,8 +73,54 @@ pub fn hllc_ale<E: Material, const D: usize>(
         let f_mom = (sr * fl - sl * fr + sl * sr * (mr - ml)) * inv;
         (f_mass - lambda0 * rho_hll, f_mom - lambda0 * m_hll)
     };
-    // The contact carries the tangential velocity; its side is the sign of the mass flux
-    // (ρ_hll (S* − λ0) inside the fan, supersonic branches agree).
+    with_tangential(left, right, n, g_mass, g_normal)
+}
+
+/// The flux between two fluids through a surface moving with the contact's velocity part,
+/// S*_v = (d_L u_L − d_R u_R)/(d_L − d_R), d_K = ρ_K (S_K − u_K) (docs/theory.md §13.3): the
+/// particles' volume rates read the same contact (13.5), so the mass
+/// that crosses, ρ*_K (S* − S*_v) = ρ*_K (p_R − p_L)/(d_L − d_R), is the pressure mismatch's
+/// alone. On the pair's mean velocity instead, S* (≈ the water's velocity) minus that mean
+/// moved water into any air particle that closed in on it: in the still tank the first air
+/// row was 95 % water by t = 1.6 s.
+#[inline(always)]
+pub fn hllc_at_contact<E: Material, const D: usize>(
+    eos: &E,
+    left: &RiemannState<D>,
+    right: &RiemannState<D>,
+    n: &Vector<D>,
+) -> (f64, Vector<D>) {
+    let (rl, rr) = (left.rho, right.rho);
+    let (ul, ur) = (left.v.dot(n), right.v.dot(n));
+    let (pl, cl) = eos.state(rl, left.y).pair();
+    let (pr, cr) = eos.state(rr, right.y).pair();
+    let (sl, sr) = ((ul - cl).min(ur - cr), (ul + cl).max(ur + cr));
+    let Contact {
+        s_star,
+        p_star,
+        dl,
+        dr,
+    } = Contact::new((rl, ul, pl), (rr, ur, pr), sl, sr);
+    let lambda0 = (ul * dl - ur * dr) / (dl - dr);
+    let rho_star = if lambda0 <= s_star {
+        dl / (sl - s_star)
+    } else {
+        dr / (sr - s_star)
+    };
+    let mass = rho_star * (s_star - lambda0);
+    with_tangential(left, right, n, mass, mass * s_star + p_star)
+}
+
+/// The flux with the tangential momentum the contact carries, taken from the side the mass
+/// comes from (the sign of ρ* (S* − λ0) inside the fan; the supersonic branches agree).
+#[inline(always)]
+fn with_tangential<const D: usize>(
+    left: &RiemannState<D>,
+    right: &RiemannState<D>,
+    n: &Vector<D>,
+    g_mass: f64,
+    g_normal: f64,
+) -> (f64, Vector<D>) {
     let upwind = if g_mass >= 0.0 { left } else { right };
     let tangential = upwind.v - n * upwind.v.dot(n);
     (g_mass, n * g_normal + tangential * g_mass)
@@ -108,6 +154,43 @@ impl Contact {
 pub struct HllcScratch<const D: usize> {
     /// Density gradient of hydrostatic equilibrium ρ g / c² (empty without gravity).
     hydrostatic_slope: Vec<Vector<D>>,
+    /// The gravity vector (`None` without gravity).
+    gravity: Option<Vector<D>>,
+}
+
+/// The densities of a two-fluid pair under gravity, each side carried hydrostatically to the
+/// contact that hydrostatics places between them (docs/theory.md §13.3): on the segment from i
+/// to j (d = x_j − x_i, G = g·d) at the fraction θ where i's column, p_i + ρ_i θ G, and j's,
+/// p_j − ρ_j (1 − θ) G, meet,
+///
+///   θ = (p_j − p_i − ρ_j G) / ((ρ_i − ρ_j) G),  clamped to [0, 1],
+///
+/// both densities those of that one pressure. A pair at rest in a hydrostatic state, wherever
+/// its contact lies, then meets at one pressure; only a mismatch beyond the clamped contact is
+/// left. Carried to the midpoint instead, a water particle two rows below the first air row
+/// meets it ½ (ρ_water − ρ_air) g Δx apart.
+#[inline]
+fn contact_states<E: Material, const D: usize>(
+    eos: &E,
+    f: &Fields<D>,
+    (i, j): (usize, usize),
+    (yi, yj): (f64, f64),
+    g_d: f64,
+) -> Option<(f64, f64)> {
+    let (ri, rj) = (f.rho[i], f.rho[j]);
+    let span = (ri - rj) * g_d;
+    let theta = if span != 0.0 {
+        ((f.p[j] - f.p[i] - rj * g_d) / span).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    // From the contact on to the midpoint along the lighter fluid's profile: the pair's pressure
+    // is then the light fluid's own midpoint value, which its particles' balance needs; the
+    // heavy fluid, stiffer by the density ratio, takes the difference.
+    let lift = ri.min(rj) * (0.5 - theta) * g_d;
+    let pi = f.p[i] + ri * theta * g_d + lift;
+    let pj = f.p[j] - rj * (1.0 - theta) * g_d + lift;
+    Some((eos.density_at(pi, yi)?, eos.density_at(pj, yj)?))
 }
 
 /// MUSCL-HLLC, the Riemann-solver SPH-ALE of J.-P. Vila (1999), Math. Models Methods Appl.
@@ -165,6 +248,7 @@ impl<L: Limiter> HllcFlux<L> {
     #[inline]
     fn reconstruct<E: Material, const D: usize>(
         &self,
+        eos: &E,
         f: &Fields<D>,
         s: &HllcScratch<D>,
         i: usize,
@@ -182,6 +266,13 @@ impl<L: Limiter> HllcFlux<L> {
         };
         // Built only where used: most pairs of a second-order run never fall back.
         let (yi, yj) = (f.mass_fraction::<E>(i), f.mass_fraction::<E>(j));
+        let interface = at_interface::<E, D>(f, i, j);
+        if let (true, Some(g)) = (interface, s.gravity)
+            && let Some((rho_l, rho_r)) = contact_states(eos, f, (i, j), (yi, yj), -g.dot(rij))
+        {
+            let state = |rho, v, y| RiemannState { rho, v, y };
+            return (state(rho_l, f.v[i], yi), state(rho_r, f.v[j], yj));
+        }
         let first = || {
             (
                 RiemannState {
@@ -196,10 +287,7 @@ impl<L: Limiter> HllcFlux<L> {
                 },
             )
         };
-        if !L::SECOND_ORDER
-            || at_surface(f, i, j, self.surface_lambda)
-            || at_interface::<E, D>(f, i, j)
-        {
+        if !L::SECOND_ORDER || at_surface(f, i, j, self.surface_lambda) || interface {
             return first();
         }
         match (
@@ -225,7 +313,6 @@ impl<L: Limiter> HllcFlux<L> {
 
 impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
     const NEEDS_GRADIENTS: bool = L::SECOND_ORDER;
-    const LAGRANGIAN_CONTACT: bool = false;
     type Scratch = HllcScratch<D>;
 
     fn prepare<E: Material>(
@@ -237,6 +324,7 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
         s: &mut HllcScratch<D>,
     ) {
         s.hydrostatic_slope.clear();
+        s.gravity = gravity;
         let Some(g) = gravity else {
             return;
         };
@@ -264,12 +352,16 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
             return PairFlux::zero();
         }
         let n = a * (1.0 / norm);
-        let (mut left, mut right) = self.reconstruct::<E, D>(fields, scratch, i, j, rij);
+        let (mut left, mut right) = self.reconstruct::<E, D>(eos, fields, scratch, i, j, rij);
         if self.low_mach {
             low_mach_velocities(&mut left, &mut right, (fields.c[i], fields.c[j]));
         }
-        let lambda0 = 0.5 * (fields.v0[i] + fields.v0[j]).dot(&n);
-        let (mass, momentum) = hllc_ale(eos, &left, &right, &n, lambda0);
+        let (mass, momentum) = if at_interface::<E, D>(fields, i, j) {
+            hllc_at_contact(eos, &left, &right, &n)
+        } else {
+            let lambda0 = 0.5 * (fields.v0[i] + fields.v0[j]).dot(&n);
+            hllc_ale(eos, &left, &right, &n, lambda0)
+        };
         PairFlux {
             mass: norm * mass,
             momentum: momentum * norm,

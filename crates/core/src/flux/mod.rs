@@ -8,7 +8,7 @@ mod hllc;
 mod muscl;
 
 pub use gamma::{GammaFlux, GammaScratch, GammaVariant, Transported};
-pub use hllc::{HllcFlux, HllcScratch, RiemannState, hllc_ale};
+pub use hllc::{HllcFlux, HllcScratch, RiemannState, hllc_ale, hllc_at_contact};
 pub use muscl::{FirstOrder, Limiter, Minmod, VanLeer, limited_slope};
 
 use crate::Vector;
@@ -58,11 +58,6 @@ impl<const D: usize> PairFlux<D> {
 pub trait NumericalFlux<const D: usize>: Copy + Send + Sync + 'static {
     /// Whether the flux reads `Fields::grad_rho` / `Fields::grad_v` (computed only if so).
     const NEEDS_GRADIENTS: bool;
-    /// Whether a two-fluid contact moves with the particles, no mass crossing it (γ-SPH-ALE):
-    /// the particles' volume rates then split the contact's compression by impedance
-    /// (docs/theory.md §13.2). A Riemann flux that moves mass across the contact instead
-    /// (MUSCL-HLLC's star states) already places it.
-    const LAGRANGIAN_CONTACT: bool;
     /// Per-particle data of this flux alone, made once per stage by `prepare` and kept between
     /// stages so that its storage is reused.
     type Scratch: Default + Send + Sync;

@@ -390,8 +390,9 @@ where
         let w_self = self.kernel.value(0.0);
         let (rho, v) = (&f.rho, &f.v);
         let (y, c_sound, p) = (&f.y, &f.c, &f.p);
-        // Folded at compile time: false for one fluid and for MUSCL-HLLC.
-        let contact = E::MIXTURE && F::LAGRANGIAN_CONTACT;
+        // The volume rates of a two-fluid contact moving with the particles (docs/theory.md
+        // (13.5)); folded at compile time: false for one fluid.
+        let contact = E::MIXTURE;
         let gravity = self.body.gravity.unwrap_or_else(Vector::<D>::zeros);
         let relax = self.flux.contact_pressure_weight();
         let grads = F::NEEDS_GRADIENTS;

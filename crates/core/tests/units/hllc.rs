@@ -142,6 +142,50 @@ fn two_fluid_contact_at_rest_exchanges_no_mass() {
     assert!((momentum - exact).norm() < 1e-9 * (pm.abs() + mixed.rho));
 }
 
+/// The two-fluid flux on the contact's own ray: water and air at one pressure closing in (or
+/// drawing apart) exchange no mass, where on the pair's mean velocity water crosses into the
+/// approaching air at ρ_water |Δu|/2; a pressure mismatch moves mass at ρ* (p_R − p_L)/(d_L − d_R), from the side of
+/// higher pressure, and the momentum flux is p* along n with that mass times S*.
+#[test]
+fn two_fluid_contact_moves_mass_only_for_a_pressure_mismatch() {
+    use sphale_core::physics::mixture::Mixture;
+    let m = Mixture {
+        first: Tait::new(1000.0, 30.0, 7.0, 0.0),
+        second: Linear::new(1.0, 60.0, 0.0),
+    };
+    let n = Vector::<2>::new(0.0, 1.0);
+    let side = |p: f64, y: f64, vy: f64| RiemannState {
+        rho: m.density_at(p, y).unwrap(),
+        v: Vector::<2>::new(0.1, vy),
+        y,
+    };
+    for du in [-0.05, 0.0, 0.02] {
+        let (water, air) = (side(500.0, 1.0, 0.0), side(500.0, 0.0, du));
+        let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n);
+        assert!(mass.abs() < 1e-9, "Δu = {du}: mass flux {mass}");
+        let (mean, _) = hllc_ale(&m, &water, &air, &n, 0.5 * du);
+        if du < 0.0 {
+            assert!(mean > 0.2 * 1000.0 * du.abs(), "on the mean {mean}");
+        }
+        // p* = p + the jump weighted towards the water: within Z_air |Δu| of the common one.
+        assert!(
+            (momentum[1] - 500.0).abs() <= air.rho * 60.0 * du.abs() + 1e-9,
+            "{momentum}"
+        );
+    }
+    // Water above its contact pressure: water moves towards the air, about Δp/Z_water.
+    let (water, air) = (side(520.0, 1.0, 0.0), side(500.0, 0.0, 0.0));
+    let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n);
+    let expected = 20.0 / (1000.0 * 60.0);
+    assert!(
+        mass > 0.5 * 1000.0 * expected && mass < 2.0 * 1000.0 * expected,
+        "{mass}"
+    );
+    assert!(momentum[1] > 500.0 && momentum[1] < 520.0, "{momentum}");
+    // The tangential momentum goes with the mass, from the water.
+    assert!((momentum[0] - mass * 0.1).abs() < 1e-12);
+}
+
 #[test]
 fn supersonic_interface_takes_upwind_state() {
     let eos = Tait::new(1000.0, 10.0, 7.0, 0.0);
