@@ -82,13 +82,16 @@ pub fn hllc_ale<E: Material, const D: usize>(
 /// that crosses, ρ*_K (S* − S*_v) = ρ*_K (p_R − p_L)/(d_L − d_R), is the pressure mismatch's
 /// alone. On the pair's mean velocity instead, S* (≈ the water's velocity) minus that mean
 /// moved water into any air particle that closed in on it: in the still tank the first air
-/// row was 95 % water by t = 1.6 s.
+/// row was 95 % water by t = 1.6 s. `drift` is the pair's mean transport velocity relative to
+/// its particles', ½((v0 − v)_i + (v0 − v)_j)·n (zero for Lagrangian particles): a shifted
+/// pair's interface moves with the contact plus that drift, and what the shift carries crosses.
 #[inline(always)]
 pub fn hllc_at_contact<E: Material, const D: usize>(
     eos: &E,
     left: &RiemannState<D>,
     right: &RiemannState<D>,
     n: &Vector<D>,
+    drift: f64,
 ) -> (f64, Vector<D>) {
     let (rl, rr) = (left.rho, right.rho);
     let (ul, ur) = (left.v.dot(n), right.v.dot(n));
@@ -101,7 +104,7 @@ pub fn hllc_at_contact<E: Material, const D: usize>(
         dl,
         dr,
     } = Contact::new((rl, ul, pl), (rr, ur, pr), sl, sr);
-    let lambda0 = (ul * dl - ur * dr) / (dl - dr);
+    let lambda0 = (ul * dl - ur * dr) / (dl - dr) + drift;
     let rho_star = if lambda0 <= s_star {
         dl / (sl - s_star)
     } else {
@@ -357,7 +360,8 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for HllcFlux<L> {
             low_mach_velocities(&mut left, &mut right, (fields.c[i], fields.c[j]));
         }
         let (mass, momentum) = if at_interface::<E, D>(fields, i, j) {
-            hllc_at_contact(eos, &left, &right, &n)
+            let drift = |k: usize| fields.v0[k] - fields.v[k];
+            hllc_at_contact(eos, &left, &right, &n, 0.5 * (drift(i) + drift(j)).dot(&n))
         } else {
             let lambda0 = 0.5 * (fields.v0[i] + fields.v0[j]).dot(&n);
             hllc_ale(eos, &left, &right, &n, lambda0)

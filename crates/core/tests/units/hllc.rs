@@ -161,7 +161,7 @@ fn two_fluid_contact_moves_mass_only_for_a_pressure_mismatch() {
     };
     for du in [-0.05, 0.0, 0.02] {
         let (water, air) = (side(500.0, 1.0, 0.0), side(500.0, 0.0, du));
-        let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n);
+        let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n, 0.0);
         assert!(mass.abs() < 1e-9, "Δu = {du}: mass flux {mass}");
         let (mean, _) = hllc_ale(&m, &water, &air, &n, 0.5 * du);
         if du < 0.0 {
@@ -175,7 +175,7 @@ fn two_fluid_contact_moves_mass_only_for_a_pressure_mismatch() {
     }
     // Water above its contact pressure: water moves towards the air, about Δp/Z_water.
     let (water, air) = (side(520.0, 1.0, 0.0), side(500.0, 0.0, 0.0));
-    let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n);
+    let (mass, momentum) = hllc_at_contact(&m, &water, &air, &n, 0.0);
     let expected = 20.0 / (1000.0 * 60.0);
     assert!(
         mass > 0.5 * 1000.0 * expected && mass < 2.0 * 1000.0 * expected,
