@@ -35,12 +35,17 @@ pub fn hllc_ale<E: Material, const D: usize>(
     n: &Vector<D>,
     lambda0: f64,
 ) -> (f64, Vector<D>) {
-    let (rl, rr) = (left.rho, right.rho);
-    let (ul, ur) = (left.v.dot(n), right.v.dot(n));
-    let (pl, cl) = eos.state(rl, left.y).pair();
-    let (pr, cr) = eos.state(rr, right.y).pair();
-    let sl = (ul - cl).min(ur - cr);
-    let sr = (ul + cl).max(ur + cr);
+    let fan = Fan::new(eos, left, right, n);
+    let Fan {
+        rl,
+        rr,
+        ul,
+        ur,
+        pl,
+        pr,
+        sl,
+        sr,
+    } = fan;
     let (g_mass, g_normal) = if lambda0 <= sl {
         (rl * (ul - lambda0), rl * ul * (ul - lambda0) + pl)
     } else if lambda0 >= sr {
@@ -49,19 +54,7 @@ pub fn hllc_ale<E: Material, const D: usize>(
         // The star states ρ*_K = ρ_K (S_K − u_K)/(S_K − S*) either side of Toro's contact: a
         // density jump at rest (S* = λ0 = 0) exchanges no mass, where the HLL average would
         // pump ½ S Δρ across a 1000:1 interface.
-        let Contact {
-            s_star,
-            p_star,
-            dl,
-            dr,
-        } = Contact::new((rl, ul, pl), (rr, ur, pr), sl, sr);
-        let rho_star = if lambda0 <= s_star {
-            dl / (sl - s_star)
-        } else {
-            dr / (sr - s_star)
-        };
-        let mass = rho_star * (s_star - lambda0);
-        (mass, mass * s_star + p_star)
+        Contact::new(&fan).flux(lambda0)
     } else {
         // HLL average state and flux for U = (ρ, ρu), F = (ρu, ρu² + p).
         let inv = 1.0 / (sr - sl);
@@ -93,25 +86,11 @@ pub fn hllc_at_contact<E: Material, const D: usize>(
     n: &Vector<D>,
     drift: f64,
 ) -> (f64, Vector<D>) {
-    let (rl, rr) = (left.rho, right.rho);
-    let (ul, ur) = (left.v.dot(n), right.v.dot(n));
-    let (pl, cl) = eos.state(rl, left.y).pair();
-    let (pr, cr) = eos.state(rr, right.y).pair();
-    let (sl, sr) = ((ul - cl).min(ur - cr), (ul + cl).max(ur + cr));
-    let Contact {
-        s_star,
-        p_star,
-        dl,
-        dr,
-    } = Contact::new((rl, ul, pl), (rr, ur, pr), sl, sr);
-    let lambda0 = (ul * dl - ur * dr) / (dl - dr) + drift;
-    let rho_star = if lambda0 <= s_star {
-        dl / (sl - s_star)
-    } else {
-        dr / (sr - s_star)
-    };
-    let mass = rho_star * (s_star - lambda0);
-    with_tangential(left, right, n, mass, mass * s_star + p_star)
+    let fan = Fan::new(eos, left, right, n);
+    let contact = Contact::new(&fan);
+    let velocity_part = (fan.ul * contact.dl - fan.ur * contact.dr) / (contact.dl - contact.dr);
+    let (mass, normal) = contact.flux(velocity_part + drift);
+    with_tangential(left, right, n, mass, normal)
 }
 
 /// The flux with the tangential momentum the contact carries, taken from the side the mass
@@ -129,26 +108,81 @@ fn with_tangential<const D: usize>(
     (g_mass, n * g_normal + tangential * g_mass)
 }
 
-/// The contact wave of Toro, Spruce & Speares (1994) between two states (ρ, u, p) and the
-/// outer wave speeds S_L, S_R: S*, p* and the mass fluxes ρ_K (S_K − u_K) into either wave.
+/// The two sides of a pair Riemann problem along n: densities, normal velocities, pressures,
+/// and Davis's wave speeds S_L, S_R.
+#[derive(Clone, Copy)]
+struct Fan {
+    rl: f64,
+    rr: f64,
+    ul: f64,
+    ur: f64,
+    pl: f64,
+    pr: f64,
+    sl: f64,
+    sr: f64,
+}
+
+impl Fan {
+    #[inline(always)]
+    fn new<E: Material, const D: usize>(
+        eos: &E,
+        left: &RiemannState<D>,
+        right: &RiemannState<D>,
+        n: &Vector<D>,
+    ) -> Self {
+        let (ul, ur) = (left.v.dot(n), right.v.dot(n));
+        let (pl, cl) = eos.state(left.rho, left.y).pair();
+        let (pr, cr) = eos.state(right.rho, right.y).pair();
+        Self {
+            rl: left.rho,
+            rr: right.rho,
+            ul,
+            ur,
+            pl,
+            pr,
+            sl: (ul - cl).min(ur - cr),
+            sr: (ul + cl).max(ur + cr),
+        }
+    }
+}
+
+/// The contact wave of Toro, Spruce & Speares (1994) inside a fan: S*, p* and the mass fluxes
+/// d_K = ρ_K (S_K − u_K) into either outer wave.
 struct Contact {
     s_star: f64,
     p_star: f64,
     dl: f64,
     dr: f64,
+    sl: f64,
+    sr: f64,
 }
 
 impl Contact {
-    #[inline]
-    fn new((rl, ul, pl): (f64, f64, f64), (rr, ur, pr): (f64, f64, f64), sl: f64, sr: f64) -> Self {
-        let (dl, dr) = (rl * (sl - ul), rr * (sr - ur));
-        let s_star = ((pr - pl + ul * dl - ur * dr) / (dl - dr)).clamp(sl, sr);
+    #[inline(always)]
+    fn new(f: &Fan) -> Self {
+        let (dl, dr) = (f.rl * (f.sl - f.ul), f.rr * (f.sr - f.ur));
+        let s_star = ((f.pr - f.pl + f.ul * dl - f.ur * dr) / (dl - dr)).clamp(f.sl, f.sr);
         Self {
             s_star,
-            p_star: pl + dl * (s_star - ul),
+            p_star: f.pl + dl * (s_star - f.ul),
             dl,
             dr,
+            sl: f.sl,
+            sr: f.sr,
         }
+    }
+
+    /// The mass and normal momentum fluxes through a ray λ0 inside the fan: the star density
+    /// ρ*_K = d_K/(S_K − S*) of the side of λ0 moving at S* − λ0, and that times S* plus p*.
+    #[inline(always)]
+    fn flux(&self, lambda0: f64) -> (f64, f64) {
+        let rho_star = if lambda0 <= self.s_star {
+            self.dl / (self.sl - self.s_star)
+        } else {
+            self.dr / (self.sr - self.s_star)
+        };
+        let mass = rho_star * (self.s_star - lambda0);
+        (mass, mass * self.s_star + self.p_star)
     }
 }
 

@@ -100,16 +100,20 @@ fn fluid_at_rest_under_gravity_exchanges_no_mass() {
     assert!((balanced.momentum[1] + mean).abs() < 1e-3 * f.p[1]);
 }
 
+/// Water (Tait, c0 = 30) and air (linear, ρ0 = 1, c0 = 60), the two-fluid tests' pair.
+fn water_and_air() -> sphale_core::physics::mixture::Mixture<Tait, Linear> {
+    sphale_core::physics::mixture::Mixture {
+        first: Tait::new(1000.0, 30.0, 7.0, 0.0),
+        second: Linear::new(1.0, 60.0, 0.0),
+    }
+}
+
 /// Water against air at one pressure and at rest: the contact's star states exchange no
 /// mass, for a fixed or a moving interface, where the HLL average pumps ½ S Δρ across.
 /// And F(U, U) = F(U) for a mixed state.
 #[test]
 fn two_fluid_contact_at_rest_exchanges_no_mass() {
-    use sphale_core::physics::mixture::Mixture;
-    let m = Mixture {
-        first: Tait::new(1000.0, 30.0, 7.0, 0.0),
-        second: Linear::new(1.0, 60.0, 0.0),
-    };
+    let m = water_and_air();
     let n = Vector::<2>::new(1.0, 0.0);
     let p = 500.0;
     let water = RiemannState {
@@ -148,11 +152,7 @@ fn two_fluid_contact_at_rest_exchanges_no_mass() {
 /// higher pressure, and the momentum flux is p* along n with that mass times S*.
 #[test]
 fn two_fluid_contact_moves_mass_only_for_a_pressure_mismatch() {
-    use sphale_core::physics::mixture::Mixture;
-    let m = Mixture {
-        first: Tait::new(1000.0, 30.0, 7.0, 0.0),
-        second: Linear::new(1.0, 60.0, 0.0),
-    };
+    let m = water_and_air();
     let n = Vector::<2>::new(0.0, 1.0);
     let side = |p: f64, y: f64, vy: f64| RiemannState {
         rho: m.density_at(p, y).unwrap(),
