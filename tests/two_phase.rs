@@ -190,15 +190,17 @@ fn still_water_under_air_stays_at_rest_gamma() {
     still_tank("gamma", 5.0, 1e-3, 1e-12);
 }
 
-/// MUSCL-HLLC misses the goal in its start-up transient (1.5e-3 √(gH) in the water rows by the
-/// side walls, 1.2e-3 in the air, sampled every 50 steps), then settles: this checks
-/// the bound it reaches, that the motion has decayed to under half its peak by 5 √(H/g), and
-/// that its contact stays pure. With the star states' interface on the pair's mean velocity and
-/// each side carried to the midpoint (before, docs/validation/two_phase.md) water crossed into
-/// the first air row all along, 2.4 air masses by 5 √(H/g).
+/// The same goals for MUSCL-HLLC (measured 4.9e-4 √(gH) in the water, 4.0e-4 in the air, and
+/// 8e-14 air masses of water in the air's particles by 20 √(H/g)), and that the motion has
+/// decayed to under half its peak by 5 √(H/g). Before each particle's density slope continued its own fluid's profile across the
+/// interface and walls showed the water its own column above it unfloored
+/// (docs/validation/two_phase.md), its start-up reached 2.4e-3 √(gH) in the rows under the
+/// interface and at the contact line; with the star states' interface on the pair's mean
+/// velocity and each side carried to the midpoint, water crossed into the first air row all
+/// along, 2.4 air masses by 5 √(H/g).
 #[test]
 fn still_water_under_air_stays_at_rest_hllc() {
-    let decay = still_tank("hllc", 5.0, 3e-3, 1e-4);
+    let decay = still_tank("hllc", 5.0, 1e-3, 1e-12);
     assert!(
         decay < 0.5,
         "the motion did not settle: {decay:.2} of its peak"
@@ -210,7 +212,7 @@ fn still_water_under_air_stays_at_rest_hllc() {
 #[ignore = "long: 20 √(H/g) for both fluxes"]
 fn still_water_under_air_stays_at_rest_to_20_time_units() {
     still_tank("gamma", 20.0, 1e-3, 1e-12);
-    still_tank("hllc", 20.0, 3e-3, 1e-4);
+    still_tank("hllc", 20.0, 1e-3, 1e-12);
 }
 
 /// A periodic unit box at Δx = 0.04 run with `flux`, its materials and fluid blocks in `body`.

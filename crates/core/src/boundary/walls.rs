@@ -40,7 +40,11 @@
 //! pressure and pull the contact line up the wall (seen in the hydrostatic tank), and a jet leaving
 //! a wall would be held by a suction of order ρ c |v_n| — the "sticky wall" of many SPH codes. In a
 //! closed, pressurised tank the pressure near the lid is legitimately below p(ρ0); a floor at p(ρ0)
-//! clipped it there, and the tank at rest started to circulate from its top corners.
+//! clipped it there, and the tank at rest started to circulate from its top corners. With two
+//! fluids the pressure a wall shows each fluid (from that fluid's neighbours alone) is not
+//! floored, only the centred average is: above the interface the water's column continues
+//! below zero there, so that the top water row meets the interface's pressure (docs/theory.md
+//! §13.4).
 //!
 //! Walls also keep the fluid in kinematically ([`Walls::contain`]): a particle whose centre
 //! crossed a wall surface in a step bounces back. The pair pressure alone let particles
@@ -359,9 +363,13 @@ impl<const D: usize> Walls<D> {
                     Slip::Free => self.mirror(w, &v_bar),
                 };
                 // A fluid absent from the wall's neighbourhood takes the other's pressure.
+                // Not floored: above the interface a wall particle's water pressure continues
+                // the water's column below zero, so that the centred ½(p_i + p_w) of the top
+                // water row is the interface's pressure (that average is floored instead);
+                // floored here, the walls pushed the contact line down from the first step.
                 let own = |k: usize| {
                     if weights[k] > 0.0 {
-                        (by_fluid[k] / weights[k]).max(self.p_floor)
+                        by_fluid[k] / weights[k]
                     } else {
                         p
                     }
@@ -427,9 +435,7 @@ impl<const D: usize> Walls<D> {
     ) -> Vector<D> {
         let n = self.normal[w - self.first];
         let p_wall = if E::MIXTURE {
-            let [p1, p2] = f.wall_pressures[w - self.first];
-            let alpha = f.alpha[i];
-            alpha * p1 + (1.0 - alpha) * p2
+            own_fluid_pressure(f.wall_pressures[w - self.first], f.alpha[i])
         } else {
             f.p[w]
         };
@@ -441,6 +447,14 @@ impl<const D: usize> Walls<D> {
         // positive, so the acoustic term can only take energy out, at any corner.
         a * centred + n * (a.dot(&n).min(0.0) * acoustic)
     }
+}
+
+/// The pressure a wall particle with the per-fluid pressures `pressures` shows a particle of
+/// volume fraction `alpha`: the one extrapolated from its own fluid, weighted by α for a mixed
+/// particle.
+#[inline(always)]
+pub fn own_fluid_pressure([p1, p2]: [f64; 2], alpha: f64) -> f64 {
+    alpha * p1 + (1.0 - alpha) * p2
 }
 
 /// Reflects a particle `depth` (< 0) behind a surface of unit normal `n` back across it and

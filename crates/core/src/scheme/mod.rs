@@ -12,7 +12,7 @@
 pub mod fields;
 
 use crate::boundary::sensors::WallLoad;
-use crate::boundary::walls::{Walls, wall_gradient};
+use crate::boundary::walls::{Walls, own_fluid_pressure, wall_gradient};
 use crate::flux::{NumericalFlux, PairFlux};
 use crate::operators::kernel::AnyKernel;
 use crate::operators::renormalisation::{PairGradient, clamped_inverse, symmetric_eigen};
@@ -108,6 +108,17 @@ fn contact_jump<const D: usize>(dv: Vector<D>, rij: &Vector<D>, zi: f64, zj: f64
     }
     let normal = dv.dot(rij) / r2;
     dv + rij * (normal * (2.0 * zj / (zi + zj) - 1.0))
+}
+
+/// The density step from i to an other-fluid neighbour j along i's own fluid's hydrostatic
+/// profile, (ρ_i/c_i²) g·(x_j − x_i), which replaces ρ_j − ρ_i in i's density slope
+/// (docs/theory.md §13.3). With the jump itself, a water particle two rows below the air took
+/// a slope some thousand times the hydrostatic one; the limiter then carried it to its water
+/// neighbour's own density at their midpoint, and the two rows under the interface of a tank
+/// at rest were pushed apart from the first step.
+#[inline(always)]
+fn own_fluid_step<const D: usize>(rhoi: f64, ci: f64, rij: &Vector<D>, g: &Vector<D>) -> f64 {
+    -rhoi / (ci * ci) * g.dot(rij)
 }
 
 /// The pressure part of the same contact's motion, 2γ(p_i − p_j − ρ̄ g·r_ij)/(Z_i + Z_j) along
@@ -389,6 +400,7 @@ where
         let (clamp, h, omega) = (self.lambda_clamp, self.kernel.h(), &state.omega);
         let w_self = self.kernel.value(0.0);
         let (rho, v) = (&f.rho, &f.v);
+        let (wall_p, alpha) = (&f.wall_pressures, &f.alpha);
         let (y, c_sound, p) = (&f.y, &f.c, &f.p);
         // The volume rates of a two-fluid contact moving with the particles (docs/theory.md
         // (13.5)); folded at compile time: false for one fluid.
@@ -444,10 +456,20 @@ where
                     c += omega[j] * nb.grad().norm();
                 }
                 sum += omega[j] * nb.w;
+                let across = contact && i < fluid && j < fluid && y[i] != y[j];
                 if grads {
-                    sr += g * (rho[j] - rho[i]);
+                    sr += g * if across {
+                        own_fluid_step(rho[i], c_sound[i], &nb.rij, &gravity)
+                    } else if E::MIXTURE && i < fluid && j >= fluid {
+                        // The wall's density is the mixture's at its Shepard Y: in i's own
+                        // fluid at the pressure the wall shows i instead.
+                        let pw = own_fluid_pressure(wall_p[j - fluid], alpha[i]);
+                        self.eos.density_at(pw, y[i]).map_or(0.0, |r| r - rho[i])
+                    } else {
+                        rho[j] - rho[i]
+                    };
                 }
-                let dv = if contact && i < fluid && j < fluid && y[i] != y[j] {
+                let dv = if across {
                     let (zi, zj) = (rho[i] * c_sound[i], rho[j] * c_sound[j]);
                     let (pij, rhoij) = ((p[i], p[j]), (rho[i], rho[j]));
                     sp += contact_relaxation(&nb.rij, pij, rhoij, (zi, zj), &gravity, relax)
