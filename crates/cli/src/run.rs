@@ -283,10 +283,15 @@ fn drive<const D: usize>(
     let mut last_checkpoint = Instant::now();
     let bar = progress_bar(quiet);
     let clock = Instant::now();
-    let mut last_output = 0.0;
     let mut code = ExitCode::SUCCESS;
     // The output times still ahead (all but t = 0 for a new run).
     let now = sim.time;
+    // A resumed run's file already holds the outputs up to its checkpoint.
+    let mut last_output = case
+        .output_times()
+        .filter(|&t| t <= now)
+        .last()
+        .unwrap_or(0.0);
     for t_out in case.output_times().filter(|&t| t > now) {
         let result = sim.advance_to(t_out, |s, report| {
             let elapsed = clock.elapsed().as_secs_f64().max(1e-9);

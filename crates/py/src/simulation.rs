@@ -257,11 +257,14 @@ impl PySimulation {
     }
 
     /// The last step (None before the first): ``dt``, ``limit`` (what set it: "rule",
-    /// "dissipation", "gravity", "viscosity", "max_dt", "positivity" or "target"), and its
+    /// "dissipation", "gravity", "viscosity", "max_dt", "positivity", "compression" or
+    /// "target"), and its
     /// first stage's ``c_max`` (largest sound speed), ``c_geom`` (the geometric constant C
     /// measured on the particles; None unless the step rule reads it: the geometric rule
     /// without ``geometric_constant = "lattice"``), ``w_max`` (largest |v − v0|) and
-    /// ``dt_positivity`` (the positivity limit that caps the next step).
+    /// ``dt_positivity`` (the positivity limit that caps the next step) and ``compression``
+    /// (the largest compression rate −D^R·v of a fluid particle: the step is at most
+    /// 1/(2 × compression)).
     #[getter]
     fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(r) = self.with(|st| Ok(with_simulation!(&st.sim, s => s.last_step())))? else {
@@ -274,6 +277,7 @@ impl PySimulation {
         out.set_item("c_geom", r.info.c_geom)?;
         out.set_item("w_max", r.info.w_max)?;
         out.set_item("dt_positivity", r.info.dt_rho)?;
+        out.set_item("compression", r.info.compression)?;
         Ok(Some(out))
     }
 

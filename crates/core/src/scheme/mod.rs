@@ -43,6 +43,9 @@ pub struct StageInfo {
     pub c_max: f64,
     /// Largest relative speed max_i |v_i − v0_i|.
     pub w_max: f64,
+    /// Largest compression rate of a fluid particle's volume, max_i −(D^R·v)_i (≥ 0), of this
+    /// stage: the step may at most halve a volume, Δt ≤ 1/(2 × this) (docs/theory.md (5.8b)).
+    pub compression: f64,
 }
 
 /// Scratch storage kept from stage to stage, so that its arrays keep their capacity: once the
@@ -306,16 +309,24 @@ where
         v0[fluid..].fill(Vector::<D>::zeros());
         ws.fields.v0 = v0;
         let f = &ws.fields;
-        let (c_max, w_max) = (0..n)
+        // The walls' D^R·v is never integrated: only the fluid's compression counts.
+        let (c_max, w_max, compression) = (0..n)
             .into_par_iter()
-            .map(|i| (f.c[i], (f.v[i] - f.v0[i]).norm()))
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+            .map(|i| {
+                let squeeze = if i < fluid { -f.div_v[i] } else { 0.0 };
+                (f.c[i], (f.v[i] - f.v0[i]).norm(), squeeze)
+            })
+            .reduce(
+                || (0.0, 0.0, 0.0),
+                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
         let mut info = StageInfo {
             c_geom: measure_c.then_some(c_geom),
             dissipation_speed: self.flux.dissipation_speed(&ws.fields),
             dt_rho: f64::INFINITY,
             c_max,
             w_max,
+            compression,
         };
         let dt = dt_rule(&info);
         ws.fields.dt = dt;

@@ -54,6 +54,8 @@ pub enum StepLimit {
     Cap,
     /// The previous step's positivity limit Δt_ρ (5.8).
     Positivity,
+    /// This stage's largest compression rate: a step at most halves a volume (5.8b).
+    Compression,
     /// Landing on an output or end time (9.7).
     Target,
 }
@@ -68,6 +70,7 @@ impl StepLimit {
             StepLimit::Viscosity => "viscosity",
             StepLimit::Cap => "max_dt",
             StepLimit::Positivity => "positivity",
+            StepLimit::Compression => "compression",
             StepLimit::Target => "target",
         }
     }
@@ -124,6 +127,10 @@ impl StepChoice {
             (StepLimit::Viscosity, self.viscous),
             (StepLimit::Cap, c.max_dt),
             (StepLimit::Positivity, Some(self.dt_rho)),
+            (
+                StepLimit::Compression,
+                (info.compression > 0.0).then(|| 0.5 / info.compression),
+            ),
         ];
         let (mut dt, mut limit) = (rule, StepLimit::Rule);
         for (which, value) in limits {

@@ -25,6 +25,7 @@ fn info(dissipation_speed: f64) -> StageInfo {
         dt_rho: f64::INFINITY,
         c_max: 10.0,
         w_max: 2.0,
+        compression: 0.0,
     }
 }
 
@@ -51,6 +52,13 @@ fn the_smallest_limit_sets_the_step_and_is_named() {
     assert_eq!(limit, StepLimit::Dissipation);
     let (dt, limit, _) = choice(StepRule::Geometric, 1e-4, 1.0).choose(&info(100.0));
     assert_eq!((dt, limit), (1e-4, StepLimit::Positivity));
+    // A volume shrinking at 1e3 per second: the step halves it at most, 5e-4.
+    let squeezed = StageInfo {
+        compression: 1e3,
+        ..info(0.0)
+    };
+    let (dt, limit, _) = choice(StepRule::Geometric, inf, 1.0).choose(&squeezed);
+    assert_eq!((dt, limit), (5e-4, StepLimit::Compression));
     // Gravity: 0.25 √(0.1/10) = 0.025 does not bind here.
     let (dt, limit, lands) = choice(StepRule::Geometric, inf, 2e-3).choose(&info(0.0));
     assert_eq!((dt, limit, lands), (2e-3, StepLimit::Target, true));
