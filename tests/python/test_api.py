@@ -309,8 +309,9 @@ def test_wall_sensor_reads_the_load_of_a_fluid_at_uniform_pressure():
 
 
 def test_instability_raises_and_keeps_the_last_good_state():
-    # MUSCL with forward Euler at a Courant number of 1 diverges within a few steps.
-    jump = dict(BOX, fluid=[{"min": [0.0, 0.0], "max": [1.0, 1.0], "region": [{"min": [0.0, 0.0], "max": [0.5, 1.0], "density": 1300.0}]}])
+    # Half the box sliding at five times the sound speed, forward Euler at a Courant number
+    # of 1: the first steps drain particles faster than the lagged positivity limit follows.
+    jump = dict(BOX, fluid=[{"min": [0.0, 0.0], "max": [1.0, 1.0], "region": [{"min": [0.0, 0.0], "max": [0.5, 1.0], "density": 1300.0, "velocity": [0.0, 50.0]}]}])
     case = sphale.Case.from_dict(jump, overrides={"time.end": 5.0, "time.output_interval": 0.5, "time.cfl": 1.0, "time.integrator": "euler"})
     sim = sphale.Simulation(case)
     with pytest.raises(sphale.InstabilityError, match="went unstable at step"):

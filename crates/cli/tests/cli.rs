@@ -493,14 +493,19 @@ fn monitor_front_and_height() {
 /// An unstable run stops with a diagnosis and keeps a readable file with the outputs so far.
 #[test]
 fn unstable_run_stops_with_a_diagnosis_and_keeps_the_file() {
-    // MUSCL with forward Euler at a Courant number of 1 diverges within a few steps.
+    // Half the box sliding at five times the sound speed, forward Euler at a Courant number of
+    // 1: the first steps drain particles faster than the lagged positivity limit follows. (At
+    // rest, a 30 % density jump alone no longer diverges since the step keeps to half the limit.)
     let text = GOOD
         .replace("end = 0.02", "end = 5.0")
         .replace(
             "output_interval = 0.01",
             "output_interval = 0.5\ncfl = 1.0\nintegrator = \"euler\"",
         )
-        .replace("density = 1010.0", "density = 1300.0");
+        .replace(
+            "density = 1010.0",
+            "density = 1300.0\nvelocity = [0.0, 50.0]",
+        );
     let (output, _, out) = run_text("unstable", &text, &[]);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(3), "{stderr}");

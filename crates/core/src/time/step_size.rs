@@ -16,8 +16,8 @@ pub enum StepRule {
 }
 
 /// Time-step control; under gravity also Δt ≤ 0.25 √(h/|g|), with the β dissipation Δt ≤ 1.5
-/// h/(C βU), and always Δt ≤ the previous step's positivity limit Δt_ρ (docs/theory.md (5.8),
-/// (9.6)).
+/// h/(C βU), and always Δt ≤ half the previous step's positivity limit Δt_ρ and ≤ 1/(2 × the
+/// stage's largest compression rate) (docs/theory.md (5.8), (5.8b), (9.6)).
 #[derive(Clone, Copy, Debug)]
 pub struct TimeStepControl {
     /// Which rule.
@@ -52,7 +52,7 @@ pub enum StepLimit {
     Viscosity,
     /// `time.max_dt`.
     Cap,
-    /// The previous step's positivity limit Δt_ρ (5.8).
+    /// Half the previous step's positivity limit Δt_ρ (5.8).
     Positivity,
     /// This stage's largest compression rate: a step at most halves a volume (5.8b).
     Compression,
@@ -126,7 +126,9 @@ impl StepChoice {
             ),
             (StepLimit::Viscosity, self.viscous),
             (StepLimit::Cap, c.max_dt),
-            (StepLimit::Positivity, Some(self.dt_rho)),
+            // Half: the limit lags a step, and at Δt = Δt_ρ a particle draining at a steady
+            // rate empties exactly, its mass zero to round-off of either sign.
+            (StepLimit::Positivity, Some(0.5 * self.dt_rho)),
             (
                 StepLimit::Compression,
                 (info.compression > 0.0).then(|| 0.5 / info.compression),

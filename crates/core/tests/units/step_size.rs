@@ -50,7 +50,8 @@ fn the_smallest_limit_sets_the_step_and_is_named() {
     let (dt, limit, _) = choice(StepRule::Geometric, inf, 1.0).choose(&info(100.0));
     assert!((dt - 7.5e-4).abs() < 1e-15);
     assert_eq!(limit, StepLimit::Dissipation);
-    let (dt, limit, _) = choice(StepRule::Geometric, 1e-4, 1.0).choose(&info(100.0));
+    // Half the previous step's positivity limit.
+    let (dt, limit, _) = choice(StepRule::Geometric, 2e-4, 1.0).choose(&info(100.0));
     assert_eq!((dt, limit), (1e-4, StepLimit::Positivity));
     // A volume shrinking at 1e3 per second: the step halves it at most, 5e-4.
     let squeezed = StageInfo {
