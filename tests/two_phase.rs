@@ -192,12 +192,12 @@ fn still_water_under_air_stays_at_rest_gamma() {
 
 /// The same goals for MUSCL-HLLC (measured 4.9e-4 √(gH) in the water, 4.0e-4 in the air, and
 /// 8e-14 air masses of water in the air's particles by 20 √(H/g)), and that the motion has
-/// decayed to under half its peak by 5 √(H/g). Before each particle's density slope continued its own fluid's profile across the
-/// interface and walls showed the water its own column above it unfloored
-/// (docs/validation/two_phase.md), its start-up reached 2.4e-3 √(gH) in the rows under the
-/// interface and at the contact line; with the star states' interface on the pair's mean
-/// velocity and each side carried to the midpoint, water crossed into the first air row all
-/// along, 2.4 air masses by 5 √(H/g).
+/// decayed to under half its peak by 5 √(H/g). Before each particle's density slope continued
+/// its own fluid's profile across the interface and the walls showed the water its own column
+/// above it unfloored (docs/validation/two_phase.md), its start-up reached 2.4e-3 √(gH) in the
+/// rows under the interface and at the contact line; with the star states' interface on the
+/// pair's mean velocity and each side carried to the midpoint, water crossed into the first
+/// air row all along, 2.4 air masses by 5 √(H/g).
 #[test]
 fn still_water_under_air_stays_at_rest_hllc() {
     let decay = still_tank("hllc", 5.0, 1e-3, 1e-12);
