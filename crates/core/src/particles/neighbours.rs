@@ -68,8 +68,10 @@ pub const SKIN: f64 = 0.1;
 struct Rows<T> {
     /// Row k of the chunk is `entries[start[k]..start[k + 1]]`.
     start: Vec<u32>,
-    /// Its wall neighbours are `entries[wall[k]..start[k + 1]]`.
-    wall: Vec<u32>,
+    /// `parts[k] = [upper, wall]`: its wall neighbours are `entries[wall..start[k + 1]]`, and
+    /// its fluid ones, sorted by index, below the row's particle `entries[start[k]..upper]` and
+    /// above it `entries[upper..wall]` (in a wall row, which no pass splits, upper = start[k]).
+    parts: Vec<[u32; 2]>,
     entries: Vec<T>,
     /// A row's wall neighbours while it is searched.
     walls: Vec<T>,
@@ -79,7 +81,7 @@ impl<T> Default for Rows<T> {
     fn default() -> Self {
         Self {
             start: Vec::new(),
-            wall: Vec::new(),
+            parts: Vec::new(),
             entries: Vec::new(),
             walls: Vec::new(),
         }
@@ -89,32 +91,40 @@ impl<T> Default for Rows<T> {
 impl<T> Rows<T> {
     fn clear(&mut self) {
         self.start.clear();
-        self.wall.clear();
+        self.parts.clear();
         self.entries.clear();
         self.start.push(0);
     }
 
-    /// Closes the row being filled: its fluid entries are in, `walls` are appended.
-    fn end_row(&mut self)
+    /// Closes the row being filled: its fluid entries are in, those from `upper` on above the
+    /// row's particle, and `walls` are appended.
+    fn end_row(&mut self, upper: usize)
     where
         T: Copy,
     {
-        self.wall.push(self.entries.len() as u32);
+        self.parts.push([upper as u32, self.entries.len() as u32]);
         self.entries.extend_from_slice(&self.walls);
         self.walls.clear();
         self.start.push(self.entries.len() as u32);
     }
 
-    /// The fluid particles of chunk `c` (indices below `fluid`) with the entry range of their
-    /// fluid neighbours.
+    /// The fluid particles of chunk `c` (indices below `fluid`) with the entry ranges of their
+    /// fluid neighbours below and above them.
     fn fluid_rows(
         &self,
         c: usize,
         fluid: usize,
-    ) -> impl Iterator<Item = (usize, std::ops::Range<usize>)> + '_ {
+    ) -> impl Iterator<Item = (usize, std::ops::Range<usize>, std::ops::Range<usize>)> + '_ {
         (0..self.start.len() - 1)
-            .map(move |k| (c * CHUNK + k, self.start[k] as usize..self.wall[k] as usize))
-            .take_while(move |&(i, _)| i < fluid)
+            .map(move |k| {
+                let (from, [upper, to]) = (self.start[k], self.parts[k]);
+                (
+                    c * CHUNK + k,
+                    from as usize..upper as usize,
+                    upper as usize..to as usize,
+                )
+            })
+            .take_while(move |&(i, ..)| i < fluid)
     }
 }
 
@@ -421,43 +431,54 @@ impl<const D: usize> NeighbourList<D> {
                 if rows.entries.capacity() == 0 {
                     rows.entries.reserve_exact(cand.entries.len());
                 }
-                for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
-                    let xi = x[i];
-                    let (from, wall, to) = (
-                        cand.start[k] as usize,
-                        cand.wall[k] as usize,
-                        cand.start[k + 1] as usize,
-                    );
-                    let [upper, lower] = offset[k].map(|o| o as usize);
-                    for (e, &j) in (from..).zip(&cand.entries[from..to]) {
-                        let ju = j as usize;
-                        let rij = image(xi - x[ju]);
-                        let d2 = rij.norm_squared();
-                        if d2 >= r2 {
-                            continue;
-                        }
+                // j as a neighbour of the particle at xi, if it is within the radius.
+                let near = |xi: Vector<D>, j: u32| {
+                    let rij = image(xi - x[j as usize]);
+                    let d2 = rij.norm_squared();
+                    (d2 < r2).then(|| {
                         let (w, dw) = kernel(d2.sqrt());
-                        let mut nb = Neighbour {
+                        Neighbour {
                             rij,
                             dw,
                             w,
                             j,
                             slot: u32::MAX,
-                        };
-                        if e >= wall {
-                            rows.walls.push(nb);
-                            continue;
                         }
-                        if i < fluid {
-                            nb.slot = if ju > i {
-                                (e - upper) as u32
-                            } else {
-                                link[e - lower]
-                            };
+                    })
+                };
+                for (k, i) in (c * CHUNK..((c + 1) * CHUNK).min(n)).enumerate() {
+                    let xi = x[i];
+                    let (from, [above, wall], to) = (
+                        cand.start[k] as usize,
+                        cand.parts[k].map(|e| e as usize),
+                        cand.start[k + 1] as usize,
+                    );
+                    let [upper, lower] = offset[k].map(|o| o as usize);
+                    // The lower fluid candidates, the upper ones and the walls each in a loop of
+                    // their own: a test per entry of which part it is in mispredicted about
+                    // three times a row (cachegrind's branch model), the candidates' distance
+                    // test beside it. A wall row has no lower candidates and no slots.
+                    for (e, &j) in (from..).zip(&cand.entries[from..above]) {
+                        if let Some(mut nb) = near(xi, j) {
+                            nb.slot = link[e - lower];
+                            rows.entries.push(nb);
                         }
-                        rows.entries.push(nb);
                     }
-                    rows.end_row();
+                    let split = rows.entries.len();
+                    for (e, &j) in (above..).zip(&cand.entries[above..wall]) {
+                        if let Some(mut nb) = near(xi, j) {
+                            if i < fluid {
+                                nb.slot = (e - upper) as u32;
+                            }
+                            rows.entries.push(nb);
+                        }
+                    }
+                    for &j in &cand.entries[wall..to] {
+                        if let Some(nb) = near(xi, j) {
+                            rows.walls.push(nb);
+                        }
+                    }
+                    rows.end_row(split);
                 }
                 trim(&mut rows.entries);
             });
@@ -522,7 +543,7 @@ impl<const D: usize> NeighbourList<D> {
                     offset.push([(first - *slots) as u32, (row - lower) as u32]);
                     *slots += end - first;
                     lower += first - row;
-                    rows.end_row();
+                    rows.end_row(first);
                 }
                 trim(&mut rows.entries);
             });
@@ -538,12 +559,12 @@ impl<const D: usize> NeighbourList<D> {
             .with_max_len(1)
             .for_each(|(c, (link, chunk))| {
                 link.clear();
-                for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for &j in chunk.entries[row].iter().take_while(|&&j| (j as usize) < i) {
+                for (i, below, _) in chunk.fluid_rows(c, fluid) {
+                    for &j in &chunk.entries[below] {
                         let (owner, m) = (j as usize / CHUNK, j as usize % CHUNK);
                         let other = &rows[owner];
                         let start = other.start[m] as usize;
-                        let found = other.entries[start..other.wall[m] as usize]
+                        let found = other.entries[start..other.parts[m][1] as usize]
                             .binary_search(&(i as u32))
                             .expect("a candidate pair is in both rows");
                         link.push((start + found) as u32 - offset[owner][m][0]);
@@ -574,11 +595,9 @@ impl<const D: usize> NeighbourList<D> {
             .with_max_len(1)
             .for_each(|(c, (out, chunk))| {
                 out.resize(self.candidates.slots[c], T::default());
-                for (i, row) in chunk.fluid_rows(c, fluid) {
-                    for nb in &chunk.entries[row] {
-                        if nb.j as usize > i {
-                            out[nb.slot as usize] = value(i, nb);
-                        }
+                for (i, _, above) in chunk.fluid_rows(c, fluid) {
+                    for nb in &chunk.entries[above] {
+                        out[nb.slot as usize] = value(i, nb);
                     }
                 }
             });
@@ -596,12 +615,18 @@ impl<const D: usize> NeighbourList<D> {
     ) {
         let (c, k) = (i / CHUNK, i % CHUNK);
         let chunk = &self.rows[c];
-        let (from, to) = (chunk.start[k] as usize, chunk.wall[k] as usize);
-        for nb in &chunk.entries[from..to] {
-            let j = nb.j as usize;
-            let lower = j > i;
-            let owner = if lower { c } else { j / CHUNK };
-            f(nb, slots.chunks[owner][nb.slot as usize], lower);
+        let (from, [upper, to]) = (chunk.start[k] as usize, chunk.parts[k].map(|e| e as usize));
+        // Below i the pair's value is in its partner's chunk, above it in i's own.
+        for nb in &chunk.entries[from..upper] {
+            f(
+                nb,
+                slots.chunks[nb.j as usize / CHUNK][nb.slot as usize],
+                false,
+            );
+        }
+        let own = &slots.chunks[c];
+        for nb in &chunk.entries[upper..to] {
+            f(nb, own[nb.slot as usize], true);
         }
     }
 
@@ -667,14 +692,14 @@ impl<const D: usize> NeighbourList<D> {
     #[inline]
     pub fn fluid_neighbours(&self, i: usize) -> &[Neighbour<D>] {
         let (r, k) = self.row(i);
-        &r.entries[r.start[k] as usize..r.wall[k] as usize]
+        &r.entries[r.start[k] as usize..r.parts[k][1] as usize]
     }
 
     /// The wall neighbours of fluid particle `i` (none for a wall particle).
     #[inline]
     pub fn wall_neighbours(&self, i: usize) -> &[Neighbour<D>] {
         let (r, k) = self.row(i);
-        &r.entries[r.wall[k] as usize..r.start[k + 1] as usize]
+        &r.entries[r.parts[k][1] as usize..r.start[k + 1] as usize]
     }
 
     /// Number of neighbours of `i`.
