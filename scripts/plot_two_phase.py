@@ -229,6 +229,12 @@ def running_mean(tau, p, width=0.2):
     return np.array([p[np.abs(tau - s) < 0.5 * width].mean() for s in tau])
 
 
+def smoothed_onset(tau, p):
+    """The first T at which the running mean of p over 0.1 in T exceeds 0.25 (tests/two_phase.rs)."""
+    above = running_mean(tau, p, width=0.1) > 0.25
+    return float(tau[np.argmax(above)]) if above.any() else math.inf
+
+
 def lobovsky_band():
     """Lobovsky's 2.5 / 50 / 97.5 % percentiles at z = 15 mm: columns T, low, median, high."""
     with open(DATA / "lobovsky_2014_sensor2_z15mm_percentiles.csv") as fh:
@@ -277,8 +283,12 @@ def water_air(run, one_phase, out):
             theirs = np.interp(at, tau1, m1["front_x"]) - 2 * h
             print(f"  front at {at}: {ours / h:.3f} H against {theirs / h:.3f} H run ({100 * (ours / theirs - 1):+.1f} %)")
         ours, theirs = (impact_measures(t, q["wall_p_0"] / scale) for t, q in ((tau, m), (tau1, m1)))
-        for k, what in ((0, "onset at 0.2 H (p > 0.25)"), (1, "mean at 0.2 H over 3.3–5")):
+        for k, what in ((0, "onset at 0.2 H (first sample p > 0.25)"), (1, "mean at 0.2 H over 3.3–5")):
             print(f"  {what}: {ours[k]:.3f} against {theirs[k]:.3f} ({100 * (ours[k] / theirs[k] - 1):+.1f} %)")
+        # The first sample above 0.25 is one particle's spike: it moved by 4 % when the one-fluid
+        # tank's step changed from cfl 0.5 to 0.4; the running mean's crossing by 1 %.
+        a, b = (smoothed_onset(t, q["wall_p_0"] / scale) for t, q in ((tau, m), (tau1, m1)))
+        print(f"  onset at 0.2 H (0.1-wide running mean > 0.25): {a:.3f} against {b:.3f} ({100 * (a / b - 1):+.1f} %)")
         print(f"  second peak at 0.2 H: one phase {theirs[2]:.3f}")
     ax.set_xlabel("t √(g/H)")
     ax.set_ylabel("p / (ρ0 g H)")

@@ -41,9 +41,10 @@
 //! a wall would be held by a suction of order ρ c |v_n| — the "sticky wall" of many SPH codes. In a
 //! closed, pressurised tank the pressure near the lid is legitimately below p(ρ0); a floor at p(ρ0)
 //! clipped it there, and the tank at rest started to circulate from its top corners. With two
-//! fluids the pressure a wall shows each fluid (from that fluid's neighbours alone) is not
-//! floored, only the centred average is: above the interface the water's column continues
-//! below zero there, so that the top water row meets the interface's pressure (docs/theory.md
+//! fluids a wall particle that sees both keeps the pressure it shows each fluid (from that
+//! fluid's neighbours alone) unfloored, only the centred average is: above the interface the
+//! water's column continues below zero there, so that the top water row meets the interface's
+//! pressure; one that sees a single fluid is floored as a one-fluid wall (docs/theory.md
 //! §13.4).
 //!
 //! Walls also keep the fluid in kinematically ([`Walls::contain`]): a particle whose centre
@@ -363,15 +364,21 @@ impl<const D: usize> Walls<D> {
                     Slip::Free => self.mirror(w, &v_bar),
                 };
                 // A fluid absent from the wall's neighbourhood takes the other's pressure.
-                // Not floored: above the interface a wall particle's water pressure continues
-                // the water's column below zero, so that the centred ½(p_i + p_w) of the top
-                // water row is the interface's pressure (that average is floored instead);
-                // floored here, the walls pushed the contact line down from the first step.
+                // Where the wall particle sees both fluids it is at the interface, and a fluid's
+                // pressure is not floored: above the interface its water pressure continues the
+                // water's column below zero, so that the centred ½(p_i + p_w) of the top water
+                // row is the interface's pressure (that average is floored instead); floored
+                // there, the walls pushed the contact line down from the first step. Where it
+                // sees one fluid alone it is a one-fluid wall and floored as one: unfloored
+                // there too, the tank impact's load at 0.2 H before the breaker rose from 3.4 %
+                // to 8.0 % above the one-fluid run's (docs/validation/two_phase.md).
                 let own = |k: usize| {
-                    if weights[k] > 0.0 {
+                    if weights[k] == 0.0 {
+                        p
+                    } else if weights[1 - k] > 0.0 {
                         by_fluid[k] / weights[k]
                     } else {
-                        p
+                        (by_fluid[k] / weights[k]).max(self.p_floor)
                     }
                 };
                 (rho, v, y, [own(0), own(1)])
