@@ -624,10 +624,10 @@ fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
 /// never above its start (the contact's pressure term (13.6); without it the energy rose from
 /// T ≈ 3 and the run ended at T = 7.25); the front at T = 1, 1.5, 2, the impact onset (of the
 /// load's running mean, [`smoothed_onset`]) and the mean load at 0.2 H over 3.3–5 within 5 % of
-/// the one-fluid run (measured −2.2 %, +1.4 %, +3.4 %; the load was +8.0 % while the walls that
-/// see water alone were not floored). Printed, not met (docs/validation/two_phase.md): the second
-/// peak (goal 5.6–6.2; measured 5.68–6.05 at 0.2 H, 30 and 80 mm, 6.37 and 6.72 at 15 and 3 mm)
-/// and the share of the 15 mm load in Lobovsky's band (39 %).
+/// the one-fluid run (measured on two threads −2.2 %, +2.3 %, +3.9 %; the load was +8.0 % while
+/// the walls that see water alone were not floored). Printed, not met
+/// (docs/validation/two_phase.md): the second peak (goal 5.6–6.2; measured 6.44–6.53 here,
+/// 5.68–6.72 on one thread) and the share of the 15 mm load in Lobovsky's band (30 %).
 #[test]
 #[ignore = "validation run: about 50 min on 2 threads"]
 fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
