@@ -594,36 +594,12 @@ fn front_run(front: &[(f64, f64)], t: f64) -> f64 {
     (front[after].1 - 2.0 * TANK_H) / TANK_H
 }
 
-/// The first T at which the running mean of `signal` (T, p/(ρ0gH)) over a window 0.1 wide
-/// exceeds 0.25: the onset of the load, read through the spikes of single particles' impacts.
-/// The first sample above 0.25 ([`common::impact_measures`]) moved by 4 % of itself when the
-/// one-fluid tank's step changed from cfl 0.5 to 0.4 (2.610 → 2.721), this by 1 % (2.742 →
-/// 2.768).
-fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
-    let half = 0.05;
-    let (mut from, mut to, mut sum) = (0, 0, 0.0);
-    for &(t, _) in signal {
-        while to < signal.len() && signal[to].0 <= t + half {
-            sum += signal[to].1;
-            to += 1;
-        }
-        while signal[from].0 < t - half {
-            sum -= signal[from].1;
-            from += 1;
-        }
-        if sum / (to - from) as f64 > 0.25 {
-            return t;
-        }
-    }
-    f64::INFINITY
-}
-
 /// The water–air tank impact as its case file runs it (H/Δx = 40, γ-SPH-ALE), beside the
 /// one-fluid `cases/dam_break_tank.toml`, against the goals of docs/validation/two_phase.md
 /// that it meets: to t √(g/H) = 8 without blow-up, both masses to round-off, the total energy
 /// never above its start (the contact's pressure term (13.6); without it the energy rose from
 /// T ≈ 3 and the run ended at T = 7.25); the front at T = 1, 1.5, 2, the impact onset (of the
-/// load's running mean, [`smoothed_onset`]) and the mean load at 0.2 H over 3.3–5 within 5 % of
+/// load's running mean, [`common::smoothed_onset`]) and the mean load at 0.2 H over 3.3–5 within 5 % of
 /// the one-fluid run (measured on two threads −2.2 %, +2.3 %, +3.9 %; the load was +8.0 % while
 /// the walls that see water alone were not floored). Printed, not met
 /// (docs/validation/two_phase.md): the second peak (goal 5.6–6.2; measured 6.44–6.53 here,
@@ -659,7 +635,10 @@ fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
         common::impact_measures(&two.loads[0]),
         common::impact_measures(&one.loads[0]),
     );
-    let onsets = (smoothed_onset(&two.loads[0]), smoothed_onset(&one.loads[0]));
+    let onsets = (
+        common::smoothed_onset(&two.loads[0]),
+        common::smoothed_onset(&one.loads[0]),
+    );
     eprintln!(
         "at 0.2 H: onset {:.3} against {:.3} (first sample {:.3} against {:.3}), mean over 3.3–5 \
          {:.3} against {:.3} one-fluid",

@@ -74,21 +74,35 @@ pub fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
         .filter(|s| s.0 > 5.3 && s.0 < 7.0)
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(f64::NAN, |s| s.0);
-    let running = |t: f64| {
-        let near: Vec<f64> = signal
-            .iter()
-            .filter(|s| (s.0 - t).abs() < 0.1)
-            .map(|s| s.1)
-            .collect();
-        near.iter().sum::<f64>() / near.len() as f64
-    };
     let noise = (window
         .iter()
-        .map(|s| (s.1 - running(s.0)).powi(2))
+        .map(|s| (s.1 - running_mean(signal, s.0, 0.2)).powi(2))
         .sum::<f64>()
         / window.len() as f64)
         .sqrt();
     (onset, mean, second, noise)
+}
+
+/// The mean of `signal` (T, p) over the samples with |T − t| < width/2.
+pub fn running_mean(signal: &[(f64, f64)], t: f64, width: f64) -> f64 {
+    let near: Vec<f64> = signal
+        .iter()
+        .filter(|s| (s.0 - t).abs() < 0.5 * width)
+        .map(|s| s.1)
+        .collect();
+    near.iter().sum::<f64>() / near.len() as f64
+}
+
+/// The first T at which the running mean of `signal` (T, p/(ρ0gH)) over a window 0.1 wide
+/// exceeds 0.25 (scripts/plot_two_phase.py's `smoothed_onset`): the onset of the load, read
+/// through the spikes of single particles' impacts. The first sample above 0.25
+/// ([`impact_measures`]) moved by 4 % of itself when the one-fluid tank's step changed from
+/// cfl 0.5 to 0.4 (2.610 → 2.721), this by 1 % (2.742 → 2.768).
+pub fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
+    signal
+        .iter()
+        .find(|s| running_mean(signal, s.0, 0.1) > 0.25)
+        .map_or(f64::INFINITY, |s| s.0)
 }
 
 /// What a tank-impact run records (H = `TANK_H`): the wall load p/(ρ0 g H) against t √(g/H) at
