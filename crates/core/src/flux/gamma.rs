@@ -223,8 +223,8 @@ impl<L: Limiter, const D: usize> NumericalFlux<D> for GammaFlux<L> {
                     // fluid's upwinded density turns the smallest pressure mismatch into a
                     // mass flux that drowns the light fluid's particles (docs/theory.md §13.2).
                     if !at_interface::<E, D>(f, i, j) {
-                        let c_bar = 0.5 * (f.c[i] + f.c[j]);
-                        w += rij * (self.gamma * (s.psi[j] - s.psi[i]) / (2.0 * c_bar * r));
+                        // 2 c̄_ij = c_i + c_j exactly.
+                        w += rij * (self.gamma * (s.psi[j] - s.psi[i]) / ((f.c[i] + f.c[j]) * r));
                     }
                 }
             }

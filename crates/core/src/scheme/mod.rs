@@ -148,7 +148,7 @@ fn contact_relaxation<const D: usize>(
 
 /// What `gradients::<false>` takes for the shifting sum's parameters, which it never reads.
 const NO_SHIFT: ShiftSum = ShiftSum {
-    w_reference: 1.0,
+    inverse_w_reference: 1.0,
     r: 0.0,
     exponent: 4,
     volume: (0.0, 0.0),

@@ -49,8 +49,9 @@ impl ShiftWeight for UniformVolume {
 /// and leaves the sum in v0 for [`Shifting`]'s `compute`.
 #[derive(Clone, Copy, Debug)]
 pub struct ShiftSum {
-    /// W(Δx), the kernel at the initial spacing.
-    pub w_reference: f64,
+    /// 1/W(Δx), the kernel at the initial spacing inverted: a product per entry instead of a
+    /// division (the divider is the slowest unit the gradient pass uses).
+    pub inverse_w_reference: f64,
     /// R of the anti-clumping term.
     pub r: f64,
     /// Its exponent n.
@@ -63,7 +64,7 @@ impl ShiftSum {
     /// The term of neighbour `nb` (weight `omega_j`).
     #[inline(always)]
     pub fn term<const D: usize>(&self, nb: &Neighbour<D>, omega_j: f64) -> Vector<D> {
-        let ratio = nb.w / self.w_reference;
+        let ratio = nb.w * self.inverse_w_reference;
         let volume = self.volume.0 * omega_j + self.volume.1;
         // The default n = 4 inline; not `f64::powi`, a library call (physics::eos::powi).
         let power = if self.exponent == 4 {
@@ -162,7 +163,7 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
 
     fn pair_sum(&self) -> Option<ShiftSum> {
         Some(ShiftSum {
-            w_reference: self.w_reference,
+            inverse_w_reference: 1.0 / self.w_reference,
             r: self.r,
             exponent: self.exponent,
             volume: W::volume_weights(self.reference_volume),
