@@ -235,6 +235,14 @@ def smoothed_onset(tau, p):
     return float(tau[np.argmax(above)]) if above.any() else math.inf
 
 
+def smoothed_peak(tau, p):
+    """The T of the largest 0.1-wide running mean of p in 5.3 < T < 7 (tests/common's
+    `smoothed_peak`): the breaker's re-entry read through single particles' spikes. The largest
+    sample moved from 5.68 to 6.53 at one sensor when only the step sequence changed."""
+    late = (tau > 5.3) & (tau < 7.0)
+    return float(tau[late][np.argmax(running_mean(tau, p, width=0.1)[late])])
+
+
 def lobovsky_band():
     """Lobovsky's 2.5 / 50 / 97.5 % percentiles at z = 15 mm: columns T, low, median, high."""
     with open(DATA / "lobovsky_2014_sensor2_z15mm_percentiles.csv") as fh:
@@ -253,10 +261,12 @@ def water_air(run, one_phase, out):
     scale = rho * g * h
     sensors = [("wall_p_0", "0.2 H"), ("wall_p_1", "3 mm"), ("wall_p_2", "30 mm"),
                ("wall_p_3", "80 mm"), ("wall_p_4", "15 mm")]
-    print("second peak (5.3 < t √(g/H) < 7; goal 5.6–6.2):")
+    print("second peak (5.3 < t √(g/H) < 7; goal 5.6–6.2): largest sample, largest 0.1-wide running mean")
     for col, where in sensors:
         if col in m:
-            print(f"  {col} ({where}{' × H/0.3' if 'mm' in where else ''}): {impact_measures(tau, m[col] / scale)[2]:.3f}")
+            p = m[col] / scale
+            print(f"  {col} ({where}{' × H/0.3' if 'mm' in where else ''}): "
+                  f"{impact_measures(tau, p)[2]:.3f}, {smoothed_peak(tau, p):.3f}")
     band = lobovsky_band()
     if "wall_p_4" in m:
         w = (tau >= 3.3) & (tau <= 5.0)

@@ -603,7 +603,7 @@ fn front_run(front: &[(f64, f64)], t: f64) -> f64 {
 /// the one-fluid run (measured on two threads −2.2 %, +2.3 %, +3.9 %; the load was +8.0 % while
 /// the walls that see water alone were not floored). Printed, not met
 /// (docs/validation/two_phase.md): the second peak (goal 5.6–6.2; measured 6.44–6.53 here,
-/// 5.68–6.72 on one thread) and the share of the 15 mm load in Lobovsky's band (30 %).
+/// 5.68–6.72 in the CLI run, whose steps stop at its outputs; the running mean's 6.08–6.41 there) and the share of the 15 mm load in Lobovsky's band (30 %).
 #[test]
 #[ignore = "validation run: about 50 min on 2 threads"]
 fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
@@ -647,8 +647,14 @@ fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
     assert!((onsets.0 / onsets.1 - 1.0).abs() <= 0.05, "onset");
     assert!((ours.1 / theirs.1 - 1.0).abs() <= 0.05, "mean load");
     for (z, signal) in TANK_SENSORS.iter().zip(&two.loads) {
-        let second = common::impact_measures(signal).2;
-        eprintln!("second peak at z = {z:.3} m: {second:.3} (goal 5.6–6.2)");
+        let (second, smoothed) = (
+            common::impact_measures(signal).2,
+            common::smoothed_peak(signal),
+        );
+        eprintln!(
+            "second peak at z = {z:.3} m: {second:.3}, of the running mean {smoothed:.3} (goal \
+             5.6–6.2)"
+        );
     }
     let (inside, mean15) = inside_lobovsky_band(&two.loads[2]);
     eprintln!(

@@ -105,6 +105,20 @@ pub fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
         .map_or(f64::INFINITY, |s| s.0)
 }
 
+/// The T of the largest running mean of `signal` over 0.1 in 5.3 < T < 7
+/// (scripts/plot_two_phase.py's `smoothed_peak`): the breaker's re-entry read through single
+/// particles' spikes. The largest sample ([`impact_measures`]) moved from 5.68 to 6.53 at one
+/// sensor of the water–air run when only its step sequence changed (the CLI stops at its
+/// outputs, [`tank_impact`] does not).
+pub fn smoothed_peak(signal: &[(f64, f64)]) -> f64 {
+    signal
+        .iter()
+        .filter(|s| s.0 > 5.3 && s.0 < 7.0)
+        .map(|s| (s.0, running_mean(signal, s.0, 0.1)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(f64::NAN, |s| s.0)
+}
+
 /// What a tank-impact run records (H = `TANK_H`): the wall load p/(ρ0 g H) against t √(g/H) at
 /// each sensor height on the downstream wall and the total energy every 0.0005 s, and the
 /// surge front (water: Y > ½) after every step.
