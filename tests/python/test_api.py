@@ -323,11 +323,18 @@ def test_instability_raises_and_keeps_the_last_good_state():
 def test_ctrl_c_interrupts_a_long_run_cleanly():
     case = sphale.Case.from_toml(SHOCK_TUBE, overrides={**COARSE, "time.end": 100.0})
     sim = sphale.Simulation(case)
+    # A shell starts a background job with SIGINT ignored, and Python then installs no handler
+    # for it: the interrupt would be lost and the run go on to t = 100. Python's own handler,
+    # for this test only.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.run()
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.run()
+    finally:
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
     t = sim.time
     assert 0 < t < 100.0
     assert np.isfinite(sim.positions).all() and (sim.density > 0).all()
