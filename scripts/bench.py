@@ -6,6 +6,7 @@
     python3 scripts/bench.py --quick --full dam_break_pysph   # ... but the whole dam-break ladder
     python3 scripts/bench.py --cases taylor_green,dam_break_pysph --no-peer
     python3 scripts/bench.py --cases dam_break_tank --schemes gamma,hllc,hllc_lm --threads 1
+    python3 scripts/bench.py --cases dam_break_pysph --resolutions 0.01 --repeat 3   # rounds, for ratios
     python3 scripts/bench.py --plot-only           # redraw from OUT/bench.csv
     python3 scripts/bench.py --scaling             # cost per particle-step and memory, 7k–1M, 2D and 3D
 
@@ -30,6 +31,10 @@ scheme there, and `dam_break_2d` with WCSPH, on its own scene and on the tank's
 (scripts/peers/pysph_run.py); the same error measures are taken from its output.
 Output in OUT (default target/bench): bench.csv, bench.md (the table) and one log-log PNG of
 error against wall time per case. The machine is shared: quote ratios from one run.
+`--repeat N` runs the points of each case and resolution N times in alternating rounds (each
+code once per round, so that the host's drift over minutes falls on all of them alike) and adds
+to bench.md each scheme's wall time against the peer's in the same round, with the median over
+the rounds; the plots then take each point's median wall time.
 
 --scaling times PySPH's dam-break scene at 6.8k, 24k, 0.2M and 1M particles and the 3D SPHERIC
 dam break (cases/dam_break_3d_obstacle.toml) at 32k, 83k, 0.22M and 1.05M particles, on 1 and 2
@@ -87,7 +92,7 @@ SCALING_FIELDS = ["dimension", "scheme", "threads", "particles", "steps", "searc
 FIELDS = [
     "case", "code", "scheme", "resolution", "particles", "steps", "evaluations",
     "wall_s", "particle_steps_per_s", "particle_evals_per_s", "pairs_per_s",
-    "peak_rss_mb", "error",
+    "peak_rss_mb", "error", "round",
 ]
 
 
@@ -247,17 +252,52 @@ def run_pysph(name, res, threads):
 
 
 # ------------------------------------------------------------------------------------ driver
-def plan(cases, quick, full_cases, peer, schemes):
+def plan(cases, quick, full_cases, peer, schemes, resolutions=None, repeat=1):
+    """The points in the order they run: per case and resolution, `repeat` rounds of each
+    scheme and then the peer. `resolutions` (strings as given) keeps only those."""
     points = []
     for name in cases:
         full, short = LADDER[name]
         for res in short if quick and name not in full_cases else full:
-            for flux in schemes:
-                points.append(dict(case=name, code="sphale", scheme=flux, resolution=res))
-            if peer and name in PEER_CASES:
-                scheme = "edac" if name == "taylor_green" else "wcsph"
-                points.append(dict(case=name, code="pysph", scheme=scheme, resolution=res))
+            if resolutions and not any(float(r) == res for r in resolutions):
+                continue
+            for rnd in range(1, repeat + 1):
+                for flux in schemes:
+                    points.append(dict(case=name, code="sphale", scheme=flux, resolution=res, round=rnd))
+                if peer and name in PEER_CASES:
+                    scheme = "edac" if name == "taylor_green" else "wcsph"
+                    points.append(dict(case=name, code="pysph", scheme=scheme, resolution=res, round=rnd))
     return points
+
+
+def medians(rows):
+    """One row per case, code, scheme and resolution: the round with the median wall time."""
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["case"], r["code"], r["scheme"], r["resolution"]), []).append(r)
+    return [sorted(g, key=lambda r: float(r["wall_s"]))[(len(g) - 1) // 2] for g in groups.values()]
+
+
+def ratio_table(rows):
+    """Markdown: each sphale scheme's wall time over the peer's of the same round, by case and
+    resolution, and the median of those ratios (empty without peer points)."""
+    lines = []
+    for case, res in sorted({(r["case"], r["resolution"]) for r in rows}, key=str):
+        at = [r for r in rows if r["case"] == case and r["resolution"] == res]
+        peer = {r["round"]: float(r["wall_s"]) for r in at if r["code"] == "pysph"}
+        for scheme in sorted({r["scheme"] for r in at if r["code"] == "sphale"}):
+            ours = {r["round"]: float(r["wall_s"]) for r in at if r["code"] == "sphale" and r["scheme"] == scheme}
+            rounds = sorted(set(ours) & set(peer), key=int)
+            if not rounds:
+                continue
+            q = [ours[k] / peer[k] for k in rounds]
+            each = ", ".join(f"{ours[k]:.3g} / {peer[k]:.3g} s = {x:.2f}" for k, x in zip(rounds, q))
+            lines.append(f"| {case} | {res} | {scheme} | {each} | {float(np.median(q)):.2f} |")
+    if not lines:
+        return ""
+    return ("\n\nWall time against PySPH's in the same round (sphale / PySPH):\n\n"
+            "| case | resolution | scheme | by round | median |\n|---|---|---|---|---|\n"
+            + "\n".join(lines) + "\n")
 
 
 def row(spec, out):
@@ -323,6 +363,7 @@ def write_markdown(rows, path, header):
         f.write("| " + " | ".join(FIELDS) + " |\n|" + "---|" * len(FIELDS) + "\n")
         for r in rows:
             f.write("| " + " | ".join(fmt(r[k]) for k in FIELDS) + " |\n")
+        f.write(ratio_table(rows))
 
 
 def plot(rows, out):
@@ -336,6 +377,7 @@ def plot(rows, out):
               "rotating_patch": "rotating patch, KE loss at tω = 1",
               "dam_break_pysph": "PySPH dam break, front vs Koshizuka & Oka",
               "dam_break_tank": "tank impact, front vs H/Δx = 400 (T ≤ 2.3)"}
+    rows = medians(rows)
     for name in sorted({r["case"] for r in rows}):
         fig, ax = plt.subplots(figsize=(5.5, 4))
         for (code, scheme) in sorted({(r["code"], r["scheme"]) for r in rows if r["case"] == name}):
@@ -364,6 +406,8 @@ def main():
     p.add_argument("--schemes", default=",".join(FLUXES),
                    help="comma-separated subset of " + ", ".join(SCHEMES) + " (default: gamma,hllc)")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--resolutions", default="", help="comma-separated: only these rungs of the ladder (as in LADDER)")
+    p.add_argument("--repeat", type=int, default=1, help="alternating rounds of every point (default 1)")
     p.add_argument("--out", type=Path, default=ROOT / "target" / "bench")
     p.add_argument("--plot-only", action="store_true")
     p.add_argument("--scaling", action="store_true", help="cost per particle-step and memory, 7k to 1M particles")
@@ -394,8 +438,19 @@ def main():
     unknown = [s for s in schemes if s not in SCHEMES]
     if unknown:
         sys.exit(f"error: --schemes: unknown scheme {unknown[0]!r}; choose from {', '.join(SCHEMES)}")
+    if a.repeat < 1:
+        sys.exit(f"error: --repeat: {a.repeat}; give 1 or more rounds")
+    resolutions = [r for r in a.resolutions.split(",") if r]
+    try:
+        [float(r) for r in resolutions]
+    except ValueError:
+        sys.exit(f"error: --resolutions: {a.resolutions!r}; give numbers from the ladder, e.g. 0.01")
+    points = plan(cases, a.quick, a.full.split(","), not a.no_peer, schemes, resolutions, a.repeat)
+    if not points:
+        sys.exit(f"error: --resolutions {a.resolutions!r} matches no rung of {', '.join(cases)} "
+                 f"({'; '.join(f'{c}: {LADDER[c][0]}' for c in cases)})")
     rows = []
-    for spec in plan(cases, a.quick, a.full.split(","), not a.no_peer, schemes):
+    for spec in points:
         spec["threads"] = a.threads
         out = child(spec)
         if out is None:
