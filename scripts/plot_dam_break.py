@@ -30,6 +30,8 @@ import numpy as np  # noqa: E402
 
 G, RHO0 = 9.81, 1000.0
 REFDATA = Path(__file__).resolve().parent.parent / "docs" / "validation" / "data"
+# Where the tank impact's second peak is looked for, t √(g/H) (docs/validation/dam_break_tank.md).
+SECOND_PEAK = (5.3, 7.0)
 STYLE = {"gamma": ("γ-SPH-ALE", "-"), "hllc": ("MUSCL-HLLC", "--")}
 
 
@@ -75,7 +77,7 @@ def impact_measures(t, p):
     dimensionless): impact onset (first p > 0.25), mean over 3.3 < t < 5, time of the largest
     value in 5.3 < t < 7 (the second peak), and the noise: rms of p about its running mean over
     0.2 in 3.3 < t < 5."""
-    late = (t > 5.3) & (t < 7)
+    late = (t > SECOND_PEAK[0]) & (t < SECOND_PEAK[1])
     second = t[late][np.argmax(p[late])] if late.any() else math.nan
     window = (t > 3.3) & (t < 5.0)
     mean = p[window].mean() if window.any() else math.nan
@@ -171,7 +173,7 @@ def tank(root, out):
     print("| goal | 2.35 – 2.65 | 0.47 – 0.61 | 5.6 – 6.2 | — |")
     tb, pb = reference("buchner_2002_pressure_pysph.csv")
     print(f"| Buchner 2002 | {first_time(tb, pb, 0.25):.2f} | {pb[(tb > 3.3) & (tb < 5)].mean():.3f} | "
-          f"{tb[(tb > 5.3) & (tb < 7)][np.argmax(pb[(tb > 5.3) & (tb < 7)])]:.2f} | — |")
+          f"{impact_measures(tb, pb)[2]:.2f} | — |")
     for ax, (col, where, ref, ref_label) in zip(axes.flat, probes):
         t, p = reference(ref)
         ax.plot(t, p, "ko", ms=3, mfc="none", label=ref_label)

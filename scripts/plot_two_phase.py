@@ -35,7 +35,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 # The tank impact's measures, shared with the one-fluid runs (docs/validation/dam_break_tank.md).
-from plot_dam_break import impact_measures  # noqa: E402
+from plot_dam_break import SECOND_PEAK, impact_measures  # noqa: E402
 
 DATA = Path(__file__).resolve().parent.parent / "docs" / "validation" / "data"
 
@@ -239,7 +239,7 @@ def smoothed_peak(tau, p):
     """The T of the largest 0.1-wide running mean of p in 5.3 < T < 7 (tests/common's
     `smoothed_peak`): the breaker's re-entry read through single particles' spikes. The largest
     sample moved from 5.68 to 6.53 at one sensor when only the step sequence changed."""
-    late = (tau > 5.3) & (tau < 7.0)
+    late = (tau > SECOND_PEAK[0]) & (tau < SECOND_PEAK[1])
     return float(tau[late][np.argmax(running_mean(tau, p, width=0.1)[late])])
 
 
@@ -261,7 +261,7 @@ def water_air(run, one_phase, out):
     scale = rho * g * h
     sensors = [("wall_p_0", "0.2 H"), ("wall_p_1", "3 mm"), ("wall_p_2", "30 mm"),
                ("wall_p_3", "80 mm"), ("wall_p_4", "15 mm")]
-    print("second peak (5.3 < t √(g/H) < 7; goal 5.6–6.2): largest sample, largest 0.1-wide running mean")
+    print(f"second peak ({SECOND_PEAK[0]} < t √(g/H) < {SECOND_PEAK[1]}; goal 5.6–6.2): largest sample, largest 0.1-wide running mean")
     for col, where in sensors:
         if col in m:
             p = m[col] / scale

@@ -603,7 +603,8 @@ fn front_run(front: &[(f64, f64)], t: f64) -> f64 {
 /// the one-fluid run (measured on two threads −2.2 %, +2.3 %, +3.9 %; the load was +8.0 % while
 /// the walls that see water alone were not floored). Printed, not met
 /// (docs/validation/two_phase.md): the second peak (goal 5.6–6.2; measured 6.44–6.53 here,
-/// 5.68–6.72 in the CLI run, whose steps stop at its outputs; the running mean's 6.08–6.41 there) and the share of the 15 mm load in Lobovsky's band (30 %).
+/// 5.68–6.72 in the CLI run, whose steps stop at its outputs; the running mean's 6.08–6.41
+/// there) and the share of the 15 mm load in Lobovsky's band (30 %).
 #[test]
 #[ignore = "validation run: about 50 min on 2 threads"]
 fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {

@@ -71,7 +71,7 @@ pub fn impact_measures(signal: &[(f64, f64)]) -> (f64, f64, f64, f64) {
     let mean = window.iter().map(|s| s.1).sum::<f64>() / window.len() as f64;
     let second = signal
         .iter()
-        .filter(|s| s.0 > 5.3 && s.0 < 7.0)
+        .filter(|s| in_second_peak_window(s.0))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(f64::NAN, |s| s.0);
     let noise = (window
@@ -105,6 +105,12 @@ pub fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
         .map_or(f64::INFINITY, |s| s.0)
 }
 
+/// Whether T lies where the tank impact's second peak is looked for, 5.3 < T < 7
+/// (scripts/plot_dam_break.py's `SECOND_PEAK`).
+fn in_second_peak_window(t: f64) -> bool {
+    t > 5.3 && t < 7.0
+}
+
 /// The T of the largest running mean of `signal` over 0.1 in 5.3 < T < 7
 /// (scripts/plot_two_phase.py's `smoothed_peak`): the breaker's re-entry read through single
 /// particles' spikes. The largest sample ([`impact_measures`]) moved from 5.68 to 6.53 at one
@@ -113,7 +119,7 @@ pub fn smoothed_onset(signal: &[(f64, f64)]) -> f64 {
 pub fn smoothed_peak(signal: &[(f64, f64)]) -> f64 {
     signal
         .iter()
-        .filter(|s| s.0 > 5.3 && s.0 < 7.0)
+        .filter(|s| in_second_peak_window(s.0))
         .map(|s| (s.0, running_mean(signal, s.0, 0.1)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(f64::NAN, |s| s.0)
