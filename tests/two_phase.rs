@@ -664,6 +664,98 @@ fn water_air_tank_impact_runs_to_the_end_with_the_one_fluid_front_and_load() {
     );
 }
 
+/// Distance from the gate at x = 0.4 m to a lock-exchange current's nose, as
+/// scripts/plot_two_phase.py reads it: walking away from the gate (`direction` ±1) in columns
+/// 2Δx wide, the end of the unbroken run of columns holding at least 0.05 H of the current's fluid
+/// (`x` its particles' abscissae, `volume` their ω). Lone particles thrown ahead do not count.
+fn lock_exchange_front(x: &[f64], volume: &[f64], direction: f64, dx: f64) -> f64 {
+    let (gate, height, width) = (0.4, 0.1, 2.0 * dx);
+    let mut depth = Vec::<f64>::new();
+    for (&xi, &w) in x.iter().zip(volume) {
+        let distance = direction * (xi - gate);
+        if distance > 0.0 {
+            let column = (distance / width) as usize;
+            if column >= depth.len() {
+                depth.resize(column + 1, 0.0);
+            }
+            depth[column] += w / width;
+        }
+    }
+    let run = depth.iter().take_while(|&&d| d >= 0.05 * height).count();
+    run as f64 * width
+}
+
+/// Least-squares slope of the points (t, x) whose x lies in `window`.
+fn slope_within(points: &[(f64, f64)], window: std::ops::Range<f64>) -> f64 {
+    let inside: Vec<_> = points.iter().filter(|(_, x)| window.contains(x)).collect();
+    assert!(
+        inside.len() >= 3,
+        "too few fronts in {window:?}: {points:?}"
+    );
+    let n = inside.len() as f64;
+    let (mt, mx) = (
+        inside.iter().map(|p| p.0).sum::<f64>() / n,
+        inside.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let num: f64 = inside.iter().map(|(t, x)| (t - mt) * (x - mx)).sum();
+    let den: f64 = inside.iter().map(|(t, _)| (t - mt).powi(2)).sum();
+    num / den
+}
+
+/// The lock exchange (cases/lock_exchange.toml, γ-SPH-ALE) at H/Δx = 40 to t = 5 s: the salt
+/// current along the floor runs at Härtel, Meiburg & Necker's free-slip Fr_H = 0.477 within 5 %
+/// (the fronts read every 0.25 s and fitted between 0.05 and 0.3 m from the gate, as
+/// scripts/plot_two_phase.py does; the CLI's run measured 0.464, −2.8 %), with both masses to
+/// round-off. Printed, not met (docs/validation/two_phase.md): the fresh current under the lid,
+/// which keeps pace to t ≈ 3 s and then slows (the CLI's run 0.343).
+#[test]
+#[ignore = "validation run: about 25 min on 2 threads"]
+fn lock_exchange_salt_front_runs_at_the_dns_speed() {
+    let case = common::load("lock_exchange.toml", &["resolution.dx=0.0025".to_string()]);
+    let dx = case.spec.resolution.dx;
+    let mut sim = common::build_2d(&case, 2);
+    let start = start_masses(&sim);
+    let (mut fresh, mut salt) = (Vec::new(), Vec::new());
+    for k in 1..=20 {
+        let t = 0.25 * k as f64;
+        common::run_to(&mut sim, t);
+        let alpha = sim.volume_fraction();
+        let p = &sim.particles;
+        let n = p.fluid_count();
+        let pick = |light: bool| -> (Vec<f64>, Vec<f64>) {
+            (0..n)
+                .filter(|&i| (alpha[i] > 0.5) == light)
+                .map(|i| (p.x[i][0], p.omega[i]))
+                .unzip()
+        };
+        let ((xf, wf), (xs, ws)) = (pick(true), pick(false));
+        fresh.push((t, lock_exchange_front(&xf, &wf, 1.0, dx)));
+        salt.push((t, lock_exchange_front(&xs, &ws, -1.0, dx)));
+    }
+    // Mixed particles only within two kernel supports (2h each) of both fluids.
+    let support = 2.0 * case.spec.resolution.h_over_dx * dx;
+    check_invariants(&sim, start, 1e-12, 2.0 * support);
+    let scale = (9.81 * 0.03 * 0.1_f64).sqrt();
+    let (fr_fresh, fr_salt) = (
+        slope_within(&fresh, 0.05..0.3) / scale,
+        slope_within(&salt, 0.05..0.3) / scale,
+    );
+    eprintln!(
+        "lock exchange, H/Δx = 40, to t = 5 s: Fr_H fresh {fr_fresh:.4}, salt {fr_salt:.4} \
+         (Härtel free-slip 0.4773); {} wall bounces; fronts (t, fresh, salt): {:?}",
+        sim.wall_bounces(),
+        fresh
+            .iter()
+            .zip(&salt)
+            .map(|(f, s)| (f.0, f.1, s.1))
+            .collect::<Vec<_>>()
+    );
+    assert!(
+        (fr_salt / 0.4773 - 1.0).abs() <= 0.05,
+        "salt front Fr_H {fr_salt}"
+    );
+}
+
 /// A drop of water (3 × 3 particles) compressed to 1e5 Pa in a periodic box of air at rest
 /// (no gravity), γ-SPH-ALE: the contact's pressure term (docs/theory.md (13.6)) lets the drop
 /// expand into the air until the two pressures meet, as a drop thrown off the tank impact's
