@@ -702,6 +702,23 @@ fn slope_within(points: &[(f64, f64)], window: std::ops::Range<f64>) -> f64 {
     num / den
 }
 
+/// Härtel, Meiburg & Necker's front speed Fr_H for the wall type `boundary` ("free_slip" or
+/// "no_slip"), from docs/validation/data/.
+fn hartel_froude(boundary: &str) -> f64 {
+    let path = common::data_path("hartel_2000_front_speeds_fluidity.csv");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let mut rows = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = rows.next().expect("a header").split(',').collect();
+    let column = header
+        .iter()
+        .position(|&c| c == "Fr_H")
+        .expect("an Fr_H column");
+    rows.map(|l| l.split(',').collect::<Vec<_>>())
+        .find(|r| r[0] == boundary)
+        .map(|r| r[column].trim().parse().expect("a number"))
+        .unwrap_or_else(|| panic!("no {boundary} row in {path:?}"))
+}
+
 /// The lock exchange (cases/lock_exchange.toml, γ-SPH-ALE) at H/Δx = 40 to t = 5 s: the salt
 /// current along the floor runs at Härtel, Meiburg & Necker's free-slip Fr_H = 0.477 within 5 %
 /// (the fronts read every 0.25 s and fitted between 0.05 and 0.3 m from the gate, as
@@ -735,14 +752,15 @@ fn lock_exchange_salt_front_runs_at_the_dns_speed() {
     // Mixed particles only within two kernel supports (2h each) of both fluids.
     let support = 2.0 * case.spec.resolution.h_over_dx * dx;
     check_invariants(&sim, start, 1e-12, 2.0 * support);
-    let scale = (9.81 * 0.03 * 0.1_f64).sqrt();
+    // √(g'H) of the case file: g = 9.81, (ρ2 − ρ1)/ρ1 = 0.03, H = 0.1 m.
+    let (scale, reference) = ((9.81 * 0.03 * 0.1_f64).sqrt(), hartel_froude("free_slip"));
     let (fr_fresh, fr_salt) = (
         slope_within(&fresh, 0.05..0.3) / scale,
         slope_within(&salt, 0.05..0.3) / scale,
     );
     eprintln!(
         "lock exchange, H/Δx = 40, to t = 5 s: Fr_H fresh {fr_fresh:.4}, salt {fr_salt:.4} \
-         (Härtel free-slip 0.4773); {} wall bounces; fronts (t, fresh, salt): {:?}",
+         (Härtel free-slip {reference}); {} wall bounces; fronts (t, fresh, salt): {:?}",
         sim.wall_bounces(),
         fresh
             .iter()
@@ -751,8 +769,8 @@ fn lock_exchange_salt_front_runs_at_the_dns_speed() {
             .collect::<Vec<_>>()
     );
     assert!(
-        (fr_salt / 0.4773 - 1.0).abs() <= 0.05,
-        "salt front Fr_H {fr_salt}"
+        (fr_salt / reference - 1.0).abs() <= 0.05,
+        "salt front Fr_H {fr_salt} against {reference}"
     );
 }
 
