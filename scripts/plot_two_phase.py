@@ -174,13 +174,20 @@ def lock_exchange(run, out):
         dx = math.sqrt(np.median(f["omega"]))
         x, fresh = f["x"][:, 0], f["alpha"] > 0.5
         volume = f["omega"] / cell
+        # The closed channel's volume, 8H × H: Σω beyond it is the volume equation's drift,
+        # and the mean pressure falls with it by ρc² ΔV/V (docs/theory.md §10.3).
         rows.append((t, front(x[fresh], dx, 1.0), front(x[~fresh], dx, -1.0),
-                     float(np.linalg.norm(f["v"], axis=1).max()), volume.min(), volume.max()))
+                     float(np.linalg.norm(f["v"], axis=1).max()), volume.min(), volume.max(),
+                     f["omega"].sum() / (8 * height * height) - 1,
+                     np.average(f["p"], weights=f["omega"]),
+                     # The particles within Δx of the lid and of the floor: their mean volume.
+                     volume[f["x"][:, 1] > height - dx].mean(), volume[f["x"][:, 1] < dx].mean()))
         snaps.append((t, f["x"], f["alpha"], volume))
     rows = np.array(rows)
-    for t, fresh, salt, vmax, vol_min, vol_max in rows:
+    for t, fresh, salt, vmax, vol_min, vol_max, drift, p_mean, lid, floor in rows:
         print(f"t = {t:5.2f}  fresh front {fresh:.3f} m  salt front {salt:.3f} m  max |v| {vmax:.3f} m/s"
-              f"  ω/Δx² {vol_min:.2f}–{vol_max:.2f}")
+              f"  ω/Δx² {vol_min:.2f}–{vol_max:.2f} (lid row {lid:.2f}, floor row {floor:.2f})"
+              f"  Σω/(8H²) − 1 {drift:+.2e}  mean p {p_mean:.0f} Pa")
     with open(DATA / "hartel_2000_front_speeds_fluidity.csv") as fh:
         reference = {r["boundary"]: float(r["Fr_H"]) for r in csv.DictReader(l for l in fh if not l.startswith("#"))}
     for col, name in ((1, "fresh (top)"), (2, "salt (bottom)")):

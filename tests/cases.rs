@@ -49,3 +49,15 @@ fn every_case_file_builds_and_runs_its_first_steps() {
         }
     }
 }
+
+/// The `volume` diagnostic is Σω of the fluid alone, without the wall particles around it: at
+/// t = 0 the lock exchange's closed channel, 0.8 × 0.1 m, which its two fluids fill.
+#[test]
+fn the_volume_column_counts_the_fluid_alone() {
+    let case = common::load("lock_exchange.toml", &[]);
+    let AnySimulation::D2(sim) = case.build(Some(1)).unwrap_or_else(|e| panic!("{e}")) else {
+        panic!("lock_exchange.toml is 2D");
+    };
+    let volume = sim.diagnostics().volume;
+    assert!((volume - 0.08).abs() <= 1e-12 * 0.08, "volume {volume}");
+}

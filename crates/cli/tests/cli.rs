@@ -251,6 +251,7 @@ fn monitor_writes_a_time_series() {
         "time",
         "step",
         "mass",
+        "volume",
         "momentum_x",
         "momentum_y",
         "kinetic_energy",

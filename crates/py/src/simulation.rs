@@ -459,7 +459,8 @@ impl PySimulation {
         })
     }
 
-    /// Totals, extremes and shape: time, step, mass, momentum (d,), kinetic_energy, energy,
+    /// Totals, extremes and shape: time, step, mass (first_fluid_mass with two fluids), volume
+    /// (Σω of the fluid), momentum (d,), kinetic_energy, energy,
     /// rho_min, rho_max, angular_momentum (scalar in 2D, (3,) in 3D; about the centre of
     /// mass), r_max, aspect_ratio.
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -15,6 +15,11 @@ pub struct Diagnostics<const D: usize> {
     pub step: u64,
     /// Σ ωρ.
     pub mass: f64,
+    /// Σ ω, the volume the fluid's particles claim. In a closed box filled with fluid it must
+    /// stay the box's volume (the particles tile it); with free surfaces it changes only as
+    /// the fluid is compressed (of order the largest Δp/(ρc²)). A drift beyond that is the
+    /// volume equation's error, and with it a drift of the mean pressure (docs/theory.md §10).
+    pub volume: f64,
     /// Σ ωρY, the mass of fluid 1 (two-fluid cases only).
     pub first_fluid_mass: Option<f64>,
     /// Σ ωρv.
@@ -50,6 +55,7 @@ impl<const D: usize> Diagnostics<D> {
             .into_iter()
             .chain(first_fluid)
             .chain([
+                ("volume", vec![self.volume]),
                 ("momentum", self.momentum.iter().copied().collect()),
                 ("kinetic_energy", vec![self.kinetic]),
                 ("energy", vec![self.energy]),

@@ -5,8 +5,8 @@
 //! - `/output/NNNNNN` per output time, attributes `time`, `step`, datasets `x` (N×d), `v` (N×d),
 //!   `rho`, `p`, `omega`, `m`, `id`, `kind`, rows in ascending id; two-fluid runs add `y` (mass
 //!   fraction of the first material) and `alpha` (its volume fraction);
-//! - `/diagnostics/{time, step, mass, momentum (n×d), kinetic_energy, energy, rho_min, rho_max,
-//!   angular_momentum (n in 2D, n×3 in 3D), r_max, aspect_ratio}` (two-fluid runs:
+//! - `/diagnostics/{time, step, mass, volume, momentum (n×d), kinetic_energy, energy, rho_min,
+//!   rho_max, angular_momentum (n in 2D, n×3 in 3D), r_max, aspect_ratio}` (two-fluid runs:
 //!   `first_fluid_mass` after `mass`), one row per output.
 //!
 //! The file is flushed after every output, so a run that stops early leaves every completed

@@ -775,6 +775,7 @@ impl<const D: usize> Simulation<D> {
             time: self.time,
             step: self.step,
             mass: shape.mass,
+            volume: deterministic_sum(n, |i| p.omega[i]),
             first_fluid_mass,
             momentum: shape.momentum,
             kinetic: shape.kinetic,
