@@ -774,6 +774,45 @@ fn lock_exchange_salt_front_runs_at_the_dns_speed() {
     );
 }
 
+/// Shifting next to the other fluid (docs/theory.md §6.7), in the lock exchange at H/Δx = 10
+/// to t = 0.5 s: with the whole shift the particles at the interface take in some of the other
+/// fluid (the control: this scene does mix); with `shift_interface = "lagrangian"` every
+/// particle stays pure, as without shifting, and both masses hold to round-off.
+#[test]
+fn shifting_keeps_the_interface_pure_when_its_particles_follow_the_flow() {
+    let impure = |interface: &str| {
+        let overrides = [
+            "resolution.dx=0.01",
+            "scheme.transport=shifting",
+            &format!("scheme.shift_interface={interface}"),
+            "time.end=0.5",
+        ]
+        .map(String::from);
+        let case = common::load("lock_exchange.toml", &overrides);
+        let support = 2.0 * case.spec.resolution.h_over_dx * case.spec.resolution.dx;
+        let mut sim = common::build_2d(&case, 2);
+        let start = start_masses(&sim);
+        common::run_to(&mut sim, 0.5);
+        check_invariants(&sim, start, 1e-12, 2.0 * support);
+        fluid_state(&sim)
+            .iter()
+            .filter(|(_, _, y)| !pure(*y))
+            .count()
+    };
+    let (free, lagrangian) = (impure("free"), impure("lagrangian"));
+    println!(
+        "impure particles at t = 0.5 s: {free} with the whole shift, {lagrangian} without it at the interface"
+    );
+    assert!(
+        free > 0,
+        "the whole shift left every particle pure: the test sees no mixing"
+    );
+    assert_eq!(
+        lagrangian, 0,
+        "{lagrangian} particles mixed with Lagrangian interface particles"
+    );
+}
+
 /// A drop of water (3 × 3 particles) compressed to 1e5 Pa in a periodic box of air at rest
 /// (no gravity), γ-SPH-ALE: the contact's pressure term (docs/theory.md (13.6)) lets the drop
 /// expand into the air until the two pressures meet, as a drop thrown off the tank impact's

@@ -5,7 +5,7 @@ use super::profiles::{hydrostatic_density, rotating_patch_pressure, taylor_green
 use super::spec::{
     CaseSpec, EosSpec, FluidSpec, FluxKind, GammaVariantKind, GeometricConstantKind,
     IntegratorKind, KernelKind, LimiterKind, MaterialSpec, ProfileSpec, ReconstructionKind,
-    ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
+    ShiftInterfaceKind, ShiftWeightKind, StepRuleKind, TransportKind, TransportedKind,
 };
 use super::wall_lattice::{mirror_planes, solid_block, surface_planes, wall_particles};
 use super::{Case, CaseError, ParticleInput, locate};
@@ -28,8 +28,8 @@ use crate::time::integrators::Integrator;
 use crate::time::simulation::{Engine, Simulation, engine};
 use crate::time::step_size::{StepRule, TimeStepControl};
 use crate::transport::{
-    Eulerian, Lagrangian, ParticleVolume, ShiftWeight, Shifting, TransportVelocity, UniformVolume,
-    Xsph,
+    Eulerian, InterfaceShift, Lagrangian, ParticleVolume, ShiftWeight, Shifting, TransportVelocity,
+    UniformVolume, Xsph,
 };
 use crate::{Domain, Vector};
 use rayon::prelude::*;
@@ -191,6 +191,10 @@ fn shifting<const D: usize, K: Kernel, W: ShiftWeight>(case: &Case, weight: W) -
         clamp: sc.shift_clamp,
         lambda_low,
         lambda_high,
+        interface: match sc.shift_interface {
+            ShiftInterfaceKind::Free => InterfaceShift::Free,
+            ShiftInterfaceKind::Lagrangian => InterfaceShift::Lagrangian,
+        },
     }
 }
 

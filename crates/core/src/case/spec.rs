@@ -255,6 +255,8 @@ pub struct SchemeSpec {
     pub shift_lambda: Option<[f64; 2]>,
     /// Shifting: the volume a neighbour counts with (crate::transport::ShiftWeight).
     pub shift_weight: ShiftWeightKind,
+    /// Shifting, two fluids: what is left of the shift next to the other fluid.
+    pub shift_interface: ShiftInterfaceKind,
 }
 
 impl Default for SchemeSpec {
@@ -279,6 +281,7 @@ impl Default for SchemeSpec {
             shift_clamp: 0.4,
             shift_lambda: None,
             shift_weight: ShiftWeightKind::Volume,
+            shift_interface: ShiftInterfaceKind::Free,
         }
     }
 }
@@ -365,7 +368,7 @@ pub enum TransportKind {
     Eulerian,
     /// XSPH.
     Xsph,
-    /// Particle shifting (docs/theory.md §6.3–6.6).
+    /// Particle shifting (docs/theory.md §6.3–6.7).
     Shifting,
 }
 
@@ -377,6 +380,17 @@ pub enum ShiftWeightKind {
     Volume,
     /// The lattice volume Δx^D for all.
     Uniform,
+}
+
+/// Two fluids: the shift of a particle with a neighbour of the other fluid
+/// (crate::transport::InterfaceShift).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ShiftInterfaceKind {
+    /// The whole shift, across the interface too.
+    Free,
+    /// None: the particle is Lagrangian.
+    Lagrangian,
 }
 
 /// `[time]`.

@@ -10,7 +10,9 @@ use crate::scheme::fields::Fields;
 mod shifting;
 mod xsph;
 
-pub use shifting::{ParticleVolume, ShiftSum, ShiftWeight, Shifting, UniformVolume};
+pub use shifting::{
+    InterfaceShift, ParticleVolume, ShiftSum, ShiftWeight, Shifting, UniformVolume,
+};
 pub use xsph::Xsph;
 
 /// What a transport-velocity model can read (λ_min and normals are those of this stage).

@@ -5,6 +5,7 @@ use super::{TransportInput, TransportVelocity};
 use crate::Vector;
 use crate::particles::neighbours::Neighbour;
 use crate::physics::eos::powi;
+use crate::physics::mixture::PURE;
 use rayon::prelude::*;
 
 /// The volume V_j a neighbour counts with in the shifting sum.
@@ -41,6 +42,22 @@ impl ShiftWeight for UniformVolume {
     fn volume_weights(reference: f64) -> (f64, f64) {
         (0.0, reference)
     }
+}
+
+/// Two fluids: the shift of a particle that has a neighbour of the other fluid
+/// (docs/theory.md §6.7). The fluxes see v − v0, so a shift is a mass flux through the
+/// particle, upwinded (13.3): where the upwind neighbour is of the other fluid, the particle
+/// takes in its mass fraction and the interface smears (the lock exchange: 6–8 mixed particles
+/// per column by t = 5 s, docs/validation/two_phase.md). Keeping only the part along the
+/// interface, as next to a wall (6.5), does not stop it: the pairs across the interface are
+/// oblique to it (at H/Δx = 10, 167 impure particles by t = 1.5 s against 193).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InterfaceShift {
+    /// The whole shift.
+    Free,
+    /// None: the particles next to the interface follow the flow, and the pairs across it,
+    /// both Lagrangian, exchange no mass (§13.2).
+    Lagrangian,
 }
 
 /// The shifting sum of particle i, Σ_j V_j (1 + R (W_ij/W(Δx))^n) ∇W_ij over its fluid and wall
@@ -80,7 +97,7 @@ impl ShiftSum {
 /// Particle shifting as a transport velocity: the Fickian shift of S. J. Lind et al. (2012),
 /// J. Comput. Phys. 231(4), 1499–1523, doi:10.1016/j.jcp.2011.10.027, with the anti-clumping
 /// term and free-surface treatment of P. N. Sun et al. (2017), Comput. Methods Appl. Mech.
-/// Engrg. 315, 25–49, doi:10.1016/j.cma.2016.10.028 (docs/theory.md §6.3–6.6): v0 = v + δv_s,
+/// Engrg. 315, 25–49, doi:10.1016/j.cma.2016.10.028 (docs/theory.md §6.3–6.7): v0 = v + δv_s,
 /// δv_s,i = −2h U_max Σ_j V_j (1 + R (W_ij/W(Δx))^n) ∇W_ij, |δv_s| ≤ clamp·U_max, with the
 /// global speed U_max = max_j |v_j| (a local speed switches the shift off at stagnation
 /// points, docs/theory.md §6.3). At free surfaces (λ_min below `lambda_high` where the
@@ -111,6 +128,22 @@ pub struct Shifting<W: ShiftWeight> {
     pub lambda_low: f64,
     /// Tangential-only shift below this λ_min (free-surface layers).
     pub lambda_high: f64,
+    /// Two fluids: the shift next to the other fluid.
+    pub interface: InterfaceShift,
+}
+
+impl<W: ShiftWeight> Shifting<W> {
+    /// Whether one of i's fluid neighbours has another mass fraction (never for one fluid).
+    fn at_interface<const D: usize>(input: &TransportInput<'_, D>, i: usize) -> bool {
+        let y = &input.fields.y;
+        y.get(i).is_some_and(|&y_i| {
+            input
+                .neighbours
+                .fluid_neighbours(i)
+                .iter()
+                .any(|nb| (y[nb.j as usize] - y_i).abs() > PURE)
+        })
+    }
 }
 
 /// A kernel sum Σ_j ω_j W_ij below this marks a cut-off neighbourhood (a free surface): the
@@ -156,6 +189,9 @@ impl<W: ShiftWeight, const D: usize> TransportVelocity<D> for Shifting<W> {
             }
             if let Some(wall) = f.wall_normal.get(i) {
                 shift -= wall * shift.dot(wall);
+            }
+            if self.interface == InterfaceShift::Lagrangian && Self::at_interface(input, i) {
+                shift = Vector::<D>::zeros();
             }
             *out = f.v[i] + shift;
         });
