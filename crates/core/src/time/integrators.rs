@@ -59,21 +59,24 @@ impl<const D: usize> State<D> {
     }
 
     /// self = a·base + b·(stage + dt·rates): the building block of the SSP Runge–Kutta schemes.
+    /// `None` for `base` or `stage` reads `self` itself (each particle's old value before it is
+    /// overwritten), so that no integrator needs a copy of the state it starts from.
     fn combine(
         &mut self,
         a: f64,
-        base: &State<D>,
+        base: Option<&State<D>>,
         b: f64,
-        stage: &State<D>,
+        stage: Option<&State<D>>,
         dt: f64,
         rates: &Rates<D>,
     ) {
-        let n = base.len();
-        self.x.resize(n, Vector::<D>::zeros());
-        self.omega.resize(n, 0.0);
-        self.mass.resize(n, 0.0);
-        self.momentum.resize(n, Vector::<D>::zeros());
-        self.partial.resize(base.partial.len(), 0.0);
+        if let Some(s) = base.or(stage) {
+            self.x.resize(s.len(), Vector::<D>::zeros());
+            self.omega.resize(s.len(), 0.0);
+            self.mass.resize(s.len(), 0.0);
+            self.momentum.resize(s.len(), Vector::<D>::zeros());
+            self.partial.resize(s.partial.len(), 0.0);
+        }
         let bdt = b * dt;
         self.x
             .par_iter_mut()
@@ -81,14 +84,20 @@ impl<const D: usize> State<D> {
             .zip(self.mass.par_iter_mut().zip(self.momentum.par_iter_mut()))
             .enumerate()
             .for_each(|(i, ((x, w), (m, q)))| {
-                *x = base.x[i] * a + (stage.x[i] + rates.x[i] * dt) * b;
-                *w = a * base.omega[i] + b * stage.omega[i] + bdt * rates.omega[i];
-                *m = a * base.mass[i] + b * stage.mass[i] + bdt * rates.mass[i];
-                *q = base.momentum[i] * a + (stage.momentum[i] + rates.momentum[i] * dt) * b;
+                let old = (*x, *w, *m, *q);
+                let at = |s: Option<&State<D>>| {
+                    s.map_or(old, |s| (s.x[i], s.omega[i], s.mass[i], s.momentum[i]))
+                };
+                let ((x0, w0, m0, q0), (xs, ws, ms, qs)) = (at(base), at(stage));
+                *x = x0 * a + (xs + rates.x[i] * dt) * b;
+                *w = a * w0 + b * ws + bdt * rates.omega[i];
+                *m = a * m0 + b * ms + bdt * rates.mass[i];
+                *q = q0 * a + (qs + rates.momentum[i] * dt) * b;
             });
         // The same arithmetic as the mass: a particle of pure fluid 1 keeps ωρ̃₁ = ωρ to the bit.
         self.partial.par_iter_mut().enumerate().for_each(|(i, m)| {
-            *m = a * base.partial[i] + b * stage.partial[i] + bdt * rates.partial[i];
+            let at = |s: Option<&State<D>>| s.map_or(*m, |s| s.partial[i]);
+            *m = a * at(base) + b * at(stage) + bdt * rates.partial[i];
         });
     }
 }
@@ -108,32 +117,31 @@ pub enum Integrator {
 
 impl Integrator {
     /// Advances `u` by one step. `first_rates` holds L(u) already (it fixed the step `dt`);
-    /// `rhs` evaluates further stages into its second argument. `scratch` holds a copy of
-    /// the initial state afterwards (for rollback).
+    /// `rhs` evaluates further stages into its second argument. Every stage is formed in place
+    /// from `u` and one `stage` buffer: `u` keeps the initial state until the last combination
+    /// (the caller's particles keep it too, for the report of an unstable step).
     pub fn step<const D: usize>(
         self,
         u: &mut State<D>,
-        scratch: &mut [State<D>; 2],
+        stage: &mut State<D>,
         first_rates: &Rates<D>,
         rates: &mut Rates<D>,
         dt: f64,
         mut rhs: impl FnMut(&State<D>, &mut Rates<D>),
     ) {
-        let [u0, stage] = scratch;
-        u0.clone_from(u);
         match self {
-            Integrator::ForwardEuler => u.combine(0.0, u0, 1.0, u0, dt, first_rates),
+            Integrator::ForwardEuler => u.combine(0.0, None, 1.0, None, dt, first_rates),
             Integrator::SspRk2 => {
-                stage.combine(0.0, u0, 1.0, u0, dt, first_rates);
+                stage.combine(0.0, Some(u), 1.0, Some(u), dt, first_rates);
                 rhs(stage, rates);
-                u.combine(0.5, u0, 0.5, stage, dt, rates);
+                u.combine(0.5, None, 0.5, Some(stage), dt, rates);
             }
             Integrator::SspRk3 => {
-                u.combine(0.0, u0, 1.0, u0, dt, first_rates);
-                rhs(u, rates);
-                stage.combine(0.75, u0, 0.25, u, dt, rates);
+                stage.combine(0.0, Some(u), 1.0, Some(u), dt, first_rates);
                 rhs(stage, rates);
-                u.combine(1.0 / 3.0, u0, 2.0 / 3.0, stage, dt, rates);
+                stage.combine(0.75, Some(u), 0.25, None, dt, rates);
+                rhs(stage, rates);
+                u.combine(1.0 / 3.0, None, 2.0 / 3.0, Some(stage), dt, rates);
             }
         }
     }

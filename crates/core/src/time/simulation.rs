@@ -235,7 +235,8 @@ pub struct Simulation<const D: usize> {
     transport: Box<dyn TransportVelocity<D>>,
     pool: Option<rayon::ThreadPool>,
     u: State<D>,
-    scratch: [State<D>; 2],
+    /// The stage buffer of the multi-stage integrators (empty for forward Euler).
+    stage: State<D>,
     first_rates: Rates<D>,
     rates: Rates<D>,
     last: Option<StepReport>,
@@ -271,7 +272,7 @@ impl<const D: usize> Simulation<D> {
             transport,
             pool,
             u: State::default(),
-            scratch: [State::default(), State::default()],
+            stage: State::default(),
             first_rates: Rates::default(),
             rates: Rates::default(),
             last: None,
@@ -468,7 +469,7 @@ impl<const D: usize> Simulation<D> {
         let mut pairs = engine.workspace().neighbours.pair_count() as u64;
         self.integrator.step(
             &mut self.u,
-            &mut self.scratch,
+            &mut self.stage,
             &self.first_rates,
             &mut self.rates,
             dt,
@@ -571,7 +572,7 @@ impl<const D: usize> Simulation<D> {
         (i, quantity, value): (usize, &'static str, f64),
         dt: f64,
     ) -> Instability {
-        // `scratch[0]` holds the state at the start of the step; the particles were not touched.
+        // The particles still hold the state at the start of the step.
         Instability {
             step: self.step + 1,
             time: self.time + dt,

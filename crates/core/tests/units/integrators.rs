@@ -19,7 +19,7 @@ fn orders_of_accuracy() {
                 momentum: vec![Vector::<1>::zeros()],
                 partial: Vec::new(),
             };
-            let mut scratch = [State::default(), State::default()];
+            let mut stage = State::default();
             let mut rates = Rates::<1>::default();
             rates.resize(1, false);
             let f = |s: &State<1>, r: &mut Rates<1>| r.mass[0] = -s.mass[0];
@@ -27,7 +27,7 @@ fn orders_of_accuracy() {
                 let mut first = Rates::<1>::default();
                 first.resize(1, false);
                 f(&u, &mut first);
-                integrator.step(&mut u, &mut scratch, &first, &mut rates, dt, f);
+                integrator.step(&mut u, &mut stage, &first, &mut rates, dt, f);
             }
             errors.push((u.mass[0] - (-1.0f64).exp()).abs());
         }
