@@ -116,28 +116,28 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// Advances `u` by one step. `first_rates` holds L(u) already (it fixed the step `dt`);
-    /// `rhs` evaluates further stages into its second argument. Every stage is formed in place
-    /// from `u` and one `stage` buffer: `u` keeps the initial state until the last combination
-    /// (the caller's particles keep it too, for the report of an unstable step).
+    /// Advances `u` by one step. `rates` holds L(u) on entry (it fixed the step `dt`); `rhs`
+    /// evaluates further stages into it, each stage's rates being needed only until the next
+    /// combination. Every stage is formed in place from `u` and one `stage` buffer: `u` keeps
+    /// the initial state until the last combination (the caller's particles keep it too, for
+    /// the report of an unstable step).
     pub fn step<const D: usize>(
         self,
         u: &mut State<D>,
         stage: &mut State<D>,
-        first_rates: &Rates<D>,
         rates: &mut Rates<D>,
         dt: f64,
         mut rhs: impl FnMut(&State<D>, &mut Rates<D>),
     ) {
         match self {
-            Integrator::ForwardEuler => u.combine(0.0, None, 1.0, None, dt, first_rates),
+            Integrator::ForwardEuler => u.combine(0.0, None, 1.0, None, dt, rates),
             Integrator::SspRk2 => {
-                stage.combine(0.0, Some(u), 1.0, Some(u), dt, first_rates);
+                stage.combine(0.0, Some(u), 1.0, Some(u), dt, rates);
                 rhs(stage, rates);
                 u.combine(0.5, None, 0.5, Some(stage), dt, rates);
             }
             Integrator::SspRk3 => {
-                stage.combine(0.0, Some(u), 1.0, Some(u), dt, first_rates);
+                stage.combine(0.0, Some(u), 1.0, Some(u), dt, rates);
                 rhs(stage, rates);
                 stage.combine(0.75, Some(u), 0.25, None, dt, rates);
                 rhs(stage, rates);

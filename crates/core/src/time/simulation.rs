@@ -237,7 +237,6 @@ pub struct Simulation<const D: usize> {
     u: State<D>,
     /// The stage buffer of the multi-stage integrators (empty for forward Euler).
     stage: State<D>,
-    first_rates: Rates<D>,
     rates: Rates<D>,
     last: Option<StepReport>,
     dt_rho: f64,
@@ -273,7 +272,6 @@ impl<const D: usize> Simulation<D> {
             pool,
             u: State::default(),
             stage: State::default(),
-            first_rates: Rates::default(),
             rates: Rates::default(),
             last: None,
             dt_rho: f64::INFINITY,
@@ -457,7 +455,7 @@ impl<const D: usize> Simulation<D> {
             &self.u,
             domain,
             transport,
-            &mut self.first_rates,
+            &mut self.rates,
             choice.reads_measured_constant(),
             &mut |info| {
                 let (dt, which, l) = choice.choose(info);
@@ -467,18 +465,12 @@ impl<const D: usize> Simulation<D> {
         );
         let mut evaluations = 1;
         let mut pairs = engine.workspace().neighbours.pair_count() as u64;
-        self.integrator.step(
-            &mut self.u,
-            &mut self.stage,
-            &self.first_rates,
-            &mut self.rates,
-            dt,
-            |s, r| {
+        self.integrator
+            .step(&mut self.u, &mut self.stage, &mut self.rates, dt, |s, r| {
                 engine.evaluate(s, domain, transport, r, false, &mut |_| dt);
                 evaluations += 1;
                 pairs += engine.workspace().neighbours.pair_count() as u64;
-            },
-        );
+            });
         self.evaluations += evaluations;
         self.pair_evaluations += pairs;
         let bounced = self.engine.contain(&mut self.u);

@@ -24,10 +24,8 @@ fn orders_of_accuracy() {
             rates.resize(1, false);
             let f = |s: &State<1>, r: &mut Rates<1>| r.mass[0] = -s.mass[0];
             for _ in 0..n {
-                let mut first = Rates::<1>::default();
-                first.resize(1, false);
-                f(&u, &mut first);
-                integrator.step(&mut u, &mut stage, &first, &mut rates, dt, f);
+                f(&u, &mut rates);
+                integrator.step(&mut u, &mut stage, &mut rates, dt, f);
             }
             errors.push((u.mass[0] - (-1.0f64).exp()).abs());
         }
