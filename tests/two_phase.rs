@@ -813,6 +813,53 @@ fn shifting_keeps_the_interface_pure_when_its_particles_follow_the_flow() {
     );
 }
 
+/// The volume relaxation (docs/theory.md §1.7) in the lock exchange at H/Δx = 10 to t = 3 s:
+/// without it the particles' kernel sums drift from one and the conservative pair gradient's
+/// p ∇S, with p ≈ 2 kPa, holds up part of the water's weight, so the pressure at the channel's
+/// salt end rises with depth 5 % faster than ρg (measured: 10 717 against 10 154 Pa/m; the
+/// control); with it the column stays within 1 % of hydrostatic (measured 0.1 %), and both
+/// masses hold to round-off.
+#[test]
+fn volume_relaxation_keeps_the_closed_channel_hydrostatic() {
+    let gradient_error = |relaxation: Option<&str>| {
+        let mut overrides = vec!["resolution.dx=0.01".to_string(), "time.end=3".to_string()];
+        overrides.extend(relaxation.map(|tau| format!("scheme.volume_relaxation={tau}")));
+        let case = common::load("lock_exchange.toml", &overrides);
+        let dx = case.spec.resolution.dx;
+        let support = 2.0 * case.spec.resolution.h_over_dx * dx;
+        let mut sim = common::build_2d(&case, 2);
+        let start = start_masses(&sim);
+        common::run_to(&mut sim, 3.0);
+        check_invariants(&sim, start, 1e-12, 2.0 * support);
+        // dp/dy by least squares over the column at the salt end, away from lid and floor.
+        let (p, parts) = (sim.pressure(), &sim.particles);
+        let (mut n, mut sy, mut sp, mut syy, mut syp, mut srho) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let fluid = parts.fluid_count();
+        for ((x, pi), rho) in parts.x[..fluid].iter().zip(&p).zip(&parts.rho) {
+            if (x[0] - 0.75).abs() < 2.0 * dx && x[1] > 0.02 && x[1] < 0.08 {
+                n += 1.0;
+                (sy, sp, syy, syp) = (sy + x[1], sp + pi, syy + x[1] * x[1], syp + x[1] * pi);
+                srho += rho;
+            }
+        }
+        let slope = (n * syp - sy * sp) / (n * syy - sy * sy);
+        let weight = srho / n * 9.81;
+        println!(
+            "volume_relaxation {relaxation:?}: dp/dy {slope:.0} Pa/m at the salt end, ρg {weight:.0}"
+        );
+        (-slope / weight - 1.0).abs()
+    };
+    let (without, with) = (gradient_error(None), gradient_error(Some("0.05")));
+    assert!(
+        without > 0.03,
+        "without relaxation the column is within {without:.4} of hydrostatic: the test sees no drift"
+    );
+    assert!(
+        with < 0.01,
+        "with relaxation the column is {with:.4} off hydrostatic"
+    );
+}
+
 /// A drop of water (3 × 3 particles) compressed to 1e5 Pa in a periodic box of air at rest
 /// (no gravity), γ-SPH-ALE: the contact's pressure term (docs/theory.md (13.6)) lets the drop
 /// expand into the air until the two pressures meet, as a drop thrown off the tank impact's

@@ -299,9 +299,10 @@ fn with_flux<const D: usize, E: Material, F: NumericalFlux<D>>(
     } else {
         f64::INFINITY
     };
-    engine(FluidScheme::<E, F, Symmetric<D>, D>::new(
-        kernel, eos, flux, clamp, body, walls,
-    ))
+    engine(
+        FluidScheme::<E, F, Symmetric<D>, D>::new(kernel, eos, flux, clamp, body, walls)
+            .with_volume_relaxation(s.scheme.volume_relaxation),
+    )
 }
 
 /// The viscosity of `[viscosity]`, or the materials' (ν of an inviscid material 0); none for

@@ -257,6 +257,9 @@ pub struct SchemeSpec {
     pub shift_weight: ShiftWeightKind,
     /// Shifting, two fluids: what is left of the shift next to the other fluid.
     pub shift_interface: ShiftInterfaceKind,
+    /// Relaxation time τ (s) of each particle's volume towards a kernel sum of one
+    /// (docs/theory.md §1.7); none by default. For fluid that fills its container.
+    pub volume_relaxation: Option<f64>,
 }
 
 impl Default for SchemeSpec {
@@ -282,6 +285,7 @@ impl Default for SchemeSpec {
             shift_lambda: None,
             shift_weight: ShiftWeightKind::Volume,
             shift_interface: ShiftInterfaceKind::Free,
+            volume_relaxation: None,
         }
     }
 }

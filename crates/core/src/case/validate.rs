@@ -209,6 +209,13 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
     // Like γ and α, β belongs to the γ flux; MUSCL-HLLC ignores it, so that one case file
     // runs with either flux (`--set scheme.flux=hllc`).
     c.within("scheme.beta", sc.beta, 0.0, 1000.0, "β")?;
+    if let Some(tau) = sc.volume_relaxation {
+        c.positive(
+            "scheme.volume_relaxation",
+            tau,
+            "the volume relaxation time (s)",
+        )?;
+    }
     if let Some(m) = &s.monitor {
         c.positive("monitor.every", m.every, "the monitor interval")?;
         for (k, point) in m.pressure.iter().enumerate() {

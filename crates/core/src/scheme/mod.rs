@@ -95,6 +95,9 @@ pub struct FluidScheme<E, F, A, const D: usize> {
     pub body: Physics<D>,
     /// Solid-wall particles (none for most periodic or free-surface cases).
     pub walls: Walls<D>,
+    /// 1/τ of the volumes' relaxation towards a kernel sum of one, 0 for none
+    /// ([`FluidScheme::with_volume_relaxation`]).
+    pub volume_relaxation: f64,
     _gradient: PhantomData<A>,
 }
 
@@ -176,7 +179,21 @@ where
             lambda_clamp,
             body,
             walls,
+            volume_relaxation: 0.0,
             _gradient: PhantomData,
+        }
+    }
+
+    /// The same, with each fluid particle's volume relaxed at the rate 1/`tau` towards the
+    /// one that makes its kernel sum S_i = Σ_j ω_j W_ij one, dω_i/dt ∋ −ω_i (S_i − 1)/τ
+    /// (docs/theory.md §1.7). The volume equation's own error lets S drift from one over long
+    /// runs, and the conservative pair gradient then feels p ∇S, a force of the order of the
+    /// absolute pressure; the masses are untouched. Only for fluid that fills its container:
+    /// next to a free surface S < 1 is the kernel's truncation, not an error.
+    pub fn with_volume_relaxation(self, tau: Option<f64>) -> Self {
+        Self {
+            volume_relaxation: tau.map_or(0.0, |t| 1.0 / t),
+            ..self
         }
     }
 
@@ -609,7 +626,7 @@ where
             rates.partial[fluid..].fill(0.0);
         }
         let (nl, f, omega) = (&ws.neighbours, &ws.fields, &state.omega);
-        let gravity = self.body.gravity;
+        let (gravity, relax) = (self.body.gravity, self.volume_relaxation);
         rates
             .x
             .par_iter_mut()
@@ -659,7 +676,14 @@ where
             } else {
                 f64::INFINITY
             };
-            (m, q, omega[i] * f.div_v[i] + ale, partial, dt_rho)
+            let relaxation = relax * omega[i] * (f.shepard[i] - 1.0);
+            (
+                m,
+                q,
+                omega[i] * f.div_v[i] + ale - relaxation,
+                partial,
+                dt_rho,
+            )
         };
         let per_particle = rates.mass[..fluid]
             .par_iter_mut()
