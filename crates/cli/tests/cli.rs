@@ -407,6 +407,28 @@ fn bad_mirror_wall_is_refused() {
         &["--set", "scheme.beta=-1"],
         &["scheme.beta", "must lie in"],
     );
+    // GOOD fills its periodic box; in a box of walls it has a free surface.
+    assert_refused(
+        "volume-relaxation-free-surface",
+        GOOD,
+        &[
+            "--set",
+            "domain.periodic=[false, false]",
+            "--set",
+            "scheme.volume_relaxation=0.05",
+        ],
+        &[
+            "scheme.volume_relaxation",
+            "fills a closed tank",
+            "Remove the key",
+        ],
+    );
+    assert_refused(
+        "volume-relaxation-negative",
+        GOOD,
+        &["--set", "scheme.volume_relaxation=-1"],
+        &["scheme.volume_relaxation", "must be a positive number"],
+    );
 }
 
 /// The monitor's front and height columns follow the fluid, walls never count as fluid, and

@@ -1,7 +1,7 @@
 //! Semantic checks of a parsed case: every error names the key, the line and the fix.
 
 use super::spec::{
-    EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
+    CaseSpec, EosSpec, FluidSpec, GammaVariantKind, ProfileSpec, SurfaceSpec, WallModel, WallSpec,
 };
 use super::wall_lattice;
 use super::{Case, CaseError, locate};
@@ -215,6 +215,14 @@ pub fn validate(case: &Case, original: &str, overrides: &[String]) -> Result<(),
             tau,
             "the volume relaxation time (s)",
         )?;
+        if !fills_its_container(s) {
+            return Err(c.fail(
+                "scheme.volume_relaxation",
+                format!(
+                    "= {tau}: the relaxation is for fluid that fills a closed tank (no open side) or a periodic box, which the [[fluid]] boxes here do not; next to a free surface the kernel sum is below one by truncation and the surface particles would expand. Remove the key"
+                ),
+            ));
+        }
     }
     if let Some(m) = &s.monitor {
         c.positive("monitor.every", m.every, "the monitor interval")?;
@@ -562,6 +570,25 @@ fn check_surface(c: &Checker<'_>, key: &str, surface: &SurfaceSpec) -> Result<()
 
 /// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension; or a plane
 /// with the fluid on one side.
+/// Whether the `[[fluid]]` boxes fill the case's one closed tank, or, without walls, its
+/// periodic box: the volume relaxation's condition (docs/theory.md §1.7). Boxes outside their
+/// container are refused elsewhere, so their volumes summing to the container's is the test.
+fn fills_its_container(s: &CaseSpec) -> bool {
+    let volume = |lo: &[f64], hi: &[f64]| lo.iter().zip(hi).map(|(a, b)| b - a).product::<f64>();
+    let periodic = s
+        .domain
+        .periodic
+        .as_ref()
+        .is_some_and(|p| p.iter().all(|&axis| axis));
+    let container = match s.wall.as_slice() {
+        [WallSpec::Tank { min, max, open, .. }] if open.is_empty() => volume(min, max),
+        [] if periodic => volume(&s.domain.min, &s.domain.max),
+        _ => return false,
+    };
+    let fluid: f64 = s.fluid.iter().map(|f| volume(&f.min, &f.max)).sum();
+    (fluid / container - 1.0).abs() < 1e-9
+}
+
 fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseError> {
     let s = &c.case.spec;
     let key = |k: &str| format!("wall.{w}.{k}");
