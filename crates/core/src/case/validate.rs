@@ -568,8 +568,6 @@ fn check_surface(c: &Checker<'_>, key: &str, surface: &SurfaceSpec) -> Result<()
     }
 }
 
-/// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension; or a plane
-/// with the fluid on one side.
 /// Whether the `[[fluid]]` boxes fill the case's one closed tank, or, without walls, its
 /// periodic box: the volume relaxation's condition (docs/theory.md §1.7). Boxes outside their
 /// container are refused elsewhere, so their volumes summing to the container's is the test.
@@ -589,6 +587,8 @@ fn fills_its_container(s: &CaseSpec) -> bool {
     (fluid / container - 1.0).abs() < 1e-9
 }
 
+/// Checks one `[[wall]]`: a box at least one spacing wide, sides of this dimension; or a plane
+/// with the fluid on one side.
 fn check_wall(c: &Checker<'_>, w: usize, wall: &WallSpec) -> Result<(), CaseError> {
     let s = &c.case.spec;
     let key = |k: &str| format!("wall.{w}.{k}");
