@@ -833,17 +833,14 @@ fn volume_relaxation_keeps_the_closed_channel_hydrostatic() {
         check_invariants(&sim, start, 1e-12, 2.0 * support);
         // dp/dy by least squares over the column at the salt end, away from lid and floor.
         let (p, parts) = (sim.pressure(), &sim.particles);
-        let (mut n, mut sy, mut sp, mut syy, mut syp, mut srho) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let fluid = parts.fluid_count();
-        for ((x, pi), rho) in parts.x[..fluid].iter().zip(&p).zip(&parts.rho) {
-            if (x[0] - 0.75).abs() < 2.0 * dx && x[1] > 0.02 && x[1] < 0.08 {
-                n += 1.0;
-                (sy, sp, syy, syp) = (sy + x[1], sp + pi, syy + x[1] * x[1], syp + x[1] * pi);
-                srho += rho;
-            }
-        }
-        let slope = (n * syp - sy * sp) / (n * syy - sy * sy);
-        let weight = srho / n * 9.81;
+        let column: Vec<(f64, f64, f64)> = (parts.x[..fluid].iter().zip(&p).zip(&parts.rho))
+            .filter(|((x, _), _)| (x[0] - 0.75).abs() < 2.0 * dx && x[1] > 0.02 && x[1] < 0.08)
+            .map(|((x, pi), rho)| (x[1], *pi, *rho))
+            .collect();
+        let profile: Vec<(f64, f64)> = column.iter().map(|&(y, p, _)| (y, p)).collect();
+        let slope = slope_within(&profile, f64::NEG_INFINITY..f64::INFINITY);
+        let weight = column.iter().map(|c| c.2).sum::<f64>() / column.len() as f64 * 9.81;
         println!(
             "volume_relaxation {relaxation:?}: dp/dy {slope:.0} Pa/m at the salt end, ρg {weight:.0}"
         );
