@@ -606,7 +606,7 @@ fn column_collapse_front_follows_the_experiments() {
 /// cavity: it is a goal of the water–air case, and only printed here. The number of particles
 /// the containment put back is printed too.
 #[test]
-#[ignore = "validation run (~45 min, both fluxes)"]
+#[ignore = "validation run (~1 min on 2 threads, both fluxes)"]
 fn tank_impact_follows_the_experiments() {
     let h = TANK_H;
     // (height above the floor / H, Lobovsky's onset there).
